@@ -1,0 +1,14 @@
+# The gtest suite: one executable per C++ module, each TEST registered with ctest on its own.
+include(GoogleTest)
+
+# cogbaxter_add_gtest(<module> SOURCES <files...> LIBS <targets...>)
+function(cogbaxter_add_gtest module)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  set(target test_${module})
+  add_executable(${target} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main
+                                          cogbaxter::warnings)
+  # Tests find data (the URDF, fixtures) relative to the source tree.
+  target_compile_definitions(${target} PRIVATE COGBAXTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${target} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 30)
+endfunction()

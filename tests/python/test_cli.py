@@ -1,0 +1,38 @@
+"""The ``cogbaxter`` command line: help, scenario listing and errors for unknown names."""
+
+import subprocess
+import sys
+
+import pytest
+
+from cogbaxter.cli import main
+from cogbaxter.scenarios import SCENARIOS
+
+
+def test_help_lists_every_scenario(capsys):
+    with pytest.raises(SystemExit) as exited:
+        main(["--help"])
+    assert exited.value.code == 0
+    out = capsys.readouterr().out
+    for name in SCENARIOS:
+        assert name in out
+
+
+def test_unknown_scenario_fails_with_a_clear_message(capsys):
+    assert main(["run", "no-such-scenario"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown scenario 'no-such-scenario'" in err
+
+
+def test_unknown_command_exits_non_zero():
+    with pytest.raises(SystemExit) as exited:
+        main(["frobnicate"])
+    assert exited.value.code != 0
+
+
+def test_console_script_is_installed():
+    result = subprocess.run(
+        [sys.executable, "-m", "cogbaxter.cli", "list"], capture_output=True, text=True, check=False
+    )
+    assert result.returncode == 0
+    assert result.stdout.startswith("scenarios")
