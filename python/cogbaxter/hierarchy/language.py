@@ -32,6 +32,13 @@ class Domain:
         """Whether membership is worth checking; False only for :data:`ANYTHING`."""
         return True
 
+    def outsider(self, values: frozenset[Any]) -> tuple[Any] | None:
+        """``(v,)`` for some element v of ``values`` outside the set, or None if all are in."""
+        for value in values:
+            if value not in self:
+                return (value,)
+        return None
+
 
 class _Anything(Domain):
     def __contains__(self, item: object) -> bool:
@@ -66,6 +73,10 @@ class FiniteSet(Domain):
 
     def __iter__(self) -> Iterator[Any]:
         return iter(self.elements)
+
+    def outsider(self, values: frozenset[Any]) -> tuple[Any] | None:
+        # A subset test runs in C; only a failure looks for the culprit.
+        return None if values <= self.elements else super().outsider(values)
 
     def __len__(self) -> int:
         return len(self.elements)

@@ -21,94 +21,145 @@ This module implements the reading that Section 3.4's prose describes:
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
-from typing import Any
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any, NamedTuple
+from weakref import WeakKeyDictionary
 
 from cogbaxter.hierarchy.active import ActiveHierarchy, ActiveNode
 from cogbaxter.hierarchy.errors import HierarchyError, LanguageError
-from cogbaxter.hierarchy.hierarchy import CognitiveHierarchy
+from cogbaxter.hierarchy.hierarchy import (
+    CognitiveHierarchy,
+    SensingFunction,
+    TaskParameterFunction,
+)
+from cogbaxter.hierarchy.language import Domain
 from cogbaxter.hierarchy.node import CognitiveNode, Policy
 from cogbaxter.hierarchy.observer import Observer
 
 _EMPTY: frozenset[Any] = frozenset()
 
 
+class _NodePlan(NamedTuple):
+    """What the update loop needs of one node, looked up once per hierarchy.
+
+    A domain is None when the node does not constrain it, so an unchecked node pays nothing.
+    """
+
+    node: CognitiveNode[Any, Any, Any, Any]
+    lower: tuple[tuple[int, SensingFunction | None], ...]
+    upper: tuple[tuple[int, TaskParameterFunction | None], ...]
+    beliefs: Domain | None
+    actions: Domain | None
+    task_parameters: Domain | None
+    observations: Domain | None
+
+
+_plans: WeakKeyDictionary[CognitiveHierarchy, tuple[_NodePlan, ...]] = WeakKeyDictionary()
+
+
+def _plan(h: CognitiveHierarchy) -> tuple[_NodePlan, ...]:
+    plan = _plans.get(h)
+    if plan is None:
+
+        def checked(domain: Domain) -> Domain | None:
+            return domain if domain.checked else None
+
+        plan = tuple(
+            _NodePlan(
+                node,
+                h.lower[i],
+                h.upper[i],
+                checked(node.language.belief_states),
+                checked(node.language.actions),
+                checked(node.language.task_parameters),
+                checked(node.language.observations),
+            )
+            for i, node in enumerate(h.nodes)
+        )
+        _plans[h] = plan
+    return plan
+
+
 def _as_set(values: Any) -> frozenset[Any]:
     return values if type(values) is frozenset else frozenset(values)
 
 
-def _check_members(
-    node: CognitiveNode[Any, Any, Any, Any], values: frozenset[Any], which: str, source: str
+def _check(
+    domain: Domain, values: frozenset[Any], node: str, which: str, source: Callable[[], str]
 ) -> None:
-    domain = getattr(node.language, which)
-    if domain.checked:
-        for value in values:
-            if value not in domain:
-                raise LanguageError(
-                    f"node {node.name!r}: {source} gave {value!r}, which is not in its {which} "
-                    f"{domain}"
-                )
-
-
-def _check_belief(node: CognitiveNode[Any, Any, Any, Any], belief: Any, source: str) -> None:
-    if node.language.belief_states.checked and belief not in node.language.belief_states:
+    # ``source`` names what produced the values; it is formatted only for an error.
+    bad = domain.outsider(values)
+    if bad is not None:
         raise LanguageError(
-            f"node {node.name!r}: {source} returned {belief!r}, which is not in its belief "
-            f"states {node.language.belief_states}"
+            f"node {node!r}: {source()} gave {bad[0]!r}, which is not in its {which} {domain}"
+        )
+
+
+def _check_belief(domain: Domain, belief: Any, node: str, source: str) -> None:
+    if belief not in domain:
+        raise LanguageError(
+            f"node {node!r}: {source} returned {belief!r}, which is not in its belief "
+            f"states {domain}"
         )
 
 
 def _sense(
-    h: CognitiveHierarchy, q: Sequence[ActiveNode], i: int
+    h: CognitiveHierarchy, p: _NodePlan, q: Sequence[ActiveNode], i: int
 ) -> tuple[ActiveNode, frozenset[Any]] | None:
     """Definition 5 for node i: its new active node and the observations O, or None for N₀."""
-    lowers = h.lower[i]
-    if not lowers:
+    if not p.lower:
         return None
     qi = q[i]
-    node = qi.node
-    checked = node.language.checked
+    node = p.node
     observations = _EMPTY
-    for j, phi in lowers:
+    for j, phi in p.lower:
         if phi is not None:
             o = _as_set(phi(q[j].belief))
-            if checked:
-                _check_members(node, o, "observations", f"φ({h.nodes[j].name} -> {node.name})")
+            if p.observations is not None:
+                _check(
+                    p.observations,
+                    o,
+                    node.name,
+                    "observations",
+                    lambda j=j: f"φ({h.nodes[j].name} -> {node.name})",
+                )
             observations = observations | o if observations else o
     belief = node.observation_update(observations, qi.belief)
-    if checked:
-        _check_belief(node, belief, "its observation update τ")
+    if p.beliefs is not None:
+        _check_belief(p.beliefs, belief, node.name, "its observation update τ")
     return ActiveNode(node, belief, qi.policy, qi.actions), observations
 
 
 def _act(
-    h: CognitiveHierarchy, q: Sequence[ActiveNode], i: int
+    h: CognitiveHierarchy, p: _NodePlan, q: Sequence[ActiveNode], i: int
 ) -> tuple[ActiveNode, frozenset[Any]]:
     """Definition 7 for node i: its new active node and the task parameters T."""
     qi = q[i]
-    node = qi.node
-    checked = node.language.checked
-    uppers = h.upper[i]
+    node = p.node
     task_parameters = _EMPTY
     policy: Policy[Any, Any]
-    if uppers:
-        for j, psi in uppers:
+    if p.upper:
+        for j, psi in p.upper:
             if psi is not None:
                 t = _as_set(psi(q[j].actions))
-                if checked:
-                    _check_members(
-                        node, t, "task_parameters", f"ψ({h.nodes[j].name} -> {node.name})"
+                if p.task_parameters is not None:
+                    _check(
+                        p.task_parameters,
+                        t,
+                        node.name,
+                        "task parameters",
+                        lambda j=j: f"ψ({h.nodes[j].name} -> {node.name})",
                     )
                 task_parameters = task_parameters | t if task_parameters else t
         policy = node.policy_for(task_parameters)
     else:
         policy = qi.policy
     actions = _as_set(policy(qi.belief))
-    if checked:
-        _check_members(node, actions, "actions", f"policy {policy.name!r}")
+    if p.actions is not None:
+        _check(p.actions, actions, node.name, "actions", lambda: f"policy {policy.name!r}")
     belief = node.action_update(actions, qi.belief)
-    if checked:
-        _check_belief(node, belief, "its action update γ")
+    if p.beliefs is not None:
+        _check_belief(p.beliefs, belief, node.name, "its action update γ")
     return ActiveNode(node, belief, policy, actions), task_parameters
 
 
@@ -127,13 +178,17 @@ def _indices(x: ActiveHierarchy, order: Sequence[str] | None, reverse: bool) -> 
 
 def sensing_update_node(x: ActiveHierarchy, name: str) -> ActiveHierarchy:
     """SensingUpdate'(X, Q_name) (Definition 5): update one node's belief from below."""
-    sensed = _sense(x.hierarchy, x.active, x.hierarchy.index[name])
+    h = x.hierarchy
+    i = h.index[name]
+    sensed = _sense(h, _plan(h)[i], x.active, i)
     return x if sensed is None else x.replace(name, sensed[0])
 
 
 def action_update_node(x: ActiveHierarchy, name: str) -> ActiveHierarchy:
     """ActionUpdate'(X, Q_name) (Definition 7): select one node's policy from above and act."""
-    return x.replace(name, _act(x.hierarchy, x.active, x.hierarchy.index[name])[0])
+    h = x.hierarchy
+    i = h.index[name]
+    return x.replace(name, _act(h, _plan(h)[i], x.active, i)[0])
 
 
 def sensing_update(
@@ -153,9 +208,10 @@ def sensing_update(
         LanguageError: if a node receives or produces a value outside its language.
     """
     h = x.hierarchy
+    plan = _plan(h)
     q = list(x.active)
     for i in _indices(x, order, reverse=False):
-        sensed = _sense(h, q, i)
+        sensed = _sense(h, plan[i], q, i)
         if sensed is not None:
             q[i] = sensed[0]
             if observer is not None:
@@ -181,9 +237,10 @@ def action_update(
         LanguageError: if a node receives or produces a value outside its language.
     """
     h = x.hierarchy
+    plan = _plan(h)
     q = list(x.active)
     for i in _indices(x, order, reverse=True):
-        acted, task_parameters = _act(h, q, i)
+        acted, task_parameters = _act(h, plan[i], q, i)
         q[i] = acted
         if observer is not None:
             observer.on_action(

@@ -34,4 +34,13 @@ class Scenario:
         return main
 
 
-SCENARIOS: dict[str, Scenario] = {s.name: s for s in ()}
+SCENARIOS: dict[str, Scenario] = {
+    s.name: s
+    for s in (
+        Scenario(
+            "parking",
+            "the paper's running example: a car parks 0.2-0.3 m from a wall (Section 3)",
+            "cogbaxter.examples.parking.scenario:main",
+        ),
+    )
+}

@@ -1,0 +1,1 @@
+"""Worked examples of the formalism, small enough to read in one sitting."""
