@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import ast
+import runpy
 import sys
+from pathlib import Path
 
 from cogbaxter import __version__
 from cogbaxter.errors import CogbaxterError
@@ -37,7 +40,48 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", metavar="SCENARIO", help="one of: " + ", ".join(SCENARIOS))
     run.add_argument("args", nargs=argparse.REMAINDER, help="the scenario's options")
     commands.add_parser("list", help="list the scenarios")
+    bench = commands.add_parser(
+        "bench",
+        help="run a benchmark from bench/ (source checkouts)",
+        description="Run bench/NAME.py with the given options; without NAME, list them.",
+    )
+    bench.add_argument("name", nargs="?", metavar="NAME")
+    bench.add_argument("args", nargs=argparse.REMAINDER, help="the benchmark's options")
     return parser
+
+
+def _bench_dir() -> Path | None:
+    # Benchmarks live beside the package in a source checkout (python/cogbaxter -> bench/).
+    folder = Path(__file__).resolve().parents[2] / "bench"
+    return folder if folder.is_dir() else None
+
+
+def _summary(script: Path) -> str:
+    doc = ast.get_docstring(ast.parse(script.read_text(encoding="utf-8"))) or ""
+    return doc.strip().splitlines()[0] if doc.strip() else ""
+
+
+def _bench(name: str | None, args: list[str]) -> int:
+    folder = _bench_dir()
+    if folder is None:
+        print("cogbaxter: benchmarks come with the source checkout (bench/)", file=sys.stderr)
+        return 2
+    scripts = {p.stem: p for p in sorted(folder.glob("*.py")) if not p.stem.startswith("_")}
+    if name is None:
+        width = max(map(len, scripts), default=0)
+        print(
+            "benchmarks:\n"
+            + "\n".join(f"  {n:<{width}}  {_summary(p)}" for n, p in scripts.items())
+        )
+        return 0
+    if name not in scripts:
+        print(
+            f"cogbaxter: unknown benchmark '{name}'; known: {', '.join(scripts)}", file=sys.stderr
+        )
+        return 2
+    sys.argv = [str(scripts[name]), *args]
+    runpy.run_path(str(scripts[name]), run_name="__main__")
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -46,6 +90,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "list":
         print(_scenario_list())
         return 0
+    if args.command == "bench":
+        return _bench(args.name, args.args)
     scenario = SCENARIOS.get(args.scenario)
     if scenario is None:
         print(

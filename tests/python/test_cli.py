@@ -36,3 +36,15 @@ def test_console_script_is_installed():
     )
     assert result.returncode == 0
     assert result.stdout.startswith("scenarios")
+
+
+def test_bench_lists_the_benchmarks_and_rejects_unknown_ones(capsys):
+    assert main(["bench"]) == 0
+    assert "hierarchy" in capsys.readouterr().out
+    assert main(["bench", "no-such-bench"]) == 2
+    assert "unknown benchmark 'no-such-bench'" in capsys.readouterr().err
+
+
+def test_bench_runs_a_benchmark_with_its_options(capsys):
+    assert main(["bench", "hierarchy", "--quick", "--layers", "2", "--width", "2"]) == 0
+    assert "framework overhead" in capsys.readouterr().out
