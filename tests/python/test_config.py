@@ -96,5 +96,5 @@ def test_two_alternatives_at_once_are_refused():
 
 
 def test_an_unreadable_file_names_the_path(tmp_path):
-    with pytest.raises(CogbaxterError, match="missing.toml: cannot read"):
+    with pytest.raises(CogbaxterError, match=r"missing\.toml: cannot read"):
         config.load(tmp_path / "missing.toml")
