@@ -153,11 +153,10 @@ def record_run(spec: RunSpec, paths: ReferencePaths, port: int, quiet: float = 0
 
 
 def trace_text(trace: dict) -> str:
-    """The canonical file text of a trace: one step per line, keys in a fixed order."""
-    head = {k: v for k, v in trace.items() if k != "steps"}
-    lines = json.dumps(head, indent=1)[:-2] + ',\n "steps": [\n'
-    lines += ",\n".join("  " + json.dumps(s) for s in trace["steps"])
-    return lines + "\n ]\n}\n"
+    """The canonical file text of a trace: one header key or one step per line."""
+    head = [f" {json.dumps(k)}: {json.dumps(v)}" for k, v in trace.items() if k != "steps"]
+    steps = ",\n".join("  " + json.dumps(s) for s in trace["steps"])
+    return "{\n" + ",\n".join(head) + ',\n "steps": [\n' + steps + "\n ]\n}\n"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
