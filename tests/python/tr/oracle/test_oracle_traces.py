@@ -76,7 +76,7 @@ def test_at_least_three_runs_per_program():
 def test_trace_format(path: Path):
     trace = _load(path)
     assert path.read_text() == trace_text(trace), "not in the canonical layout"
-    assert REQUIRED <= trace.keys()
+    assert trace.keys() >= REQUIRED
     program = HERE / trace["program"]
     assert program.is_file() and program.parent == HERE, f"missing program {program.name}"
     tasks = trace["tasks"]
