@@ -164,6 +164,7 @@ class ReferenceAgent:
         self._percepts_addr = ""
         self._last_percepts: list[str] | None = None
         self.actions_by_task: dict[str, list[str]] = {}
+        self.last_message_time = 0.0
         try:
             self._start(paths, program, port)
         except BaseException:
@@ -301,7 +302,24 @@ class ReferenceAgent:
             if self._teleor is not None and self._teleor.poll() is not None:
                 raise AgentError(f"the interpreter exited:\n{self.output()}")
             return None
+        self.last_message_time = message.received
         return self._note(message, reaction)
+
+    def echo(self) -> float:
+        """Send a message to the driver itself through Pedro; return the round trip (s).
+
+        The transport floor for reaction times: two hops through the server, no agent.
+        """
+        assert self._client is not None
+        sent = time.perf_counter()
+        self._client.send(f"{ROBOT}@'{self._client.host}'", "echo_")
+        while True:
+            message = self._client.receive(5.0)
+            if message is None:
+                raise AgentError("Pedro did not return a message sent to the driver itself")
+            if message.body == Atom("echo_"):
+                return message.received - sent
+            self._note(message, Reaction())
 
     def settle(self, reaction: Reaction, quiet: float, until: float | None = None) -> None:
         """Fold messages into ``reaction`` until none arrives for ``quiet`` seconds.
