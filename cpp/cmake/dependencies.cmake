@@ -16,6 +16,9 @@ pkg_check_modules(COGBAXTER_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 pkg_check_modules(COGBAXTER_BULLET REQUIRED IMPORTED_TARGET bullet)
 add_library(cogbaxter::kdl ALIAS PkgConfig::COGBAXTER_KDL)
 add_library(cogbaxter::urdfdom ALIAS PkgConfig::COGBAXTER_URDFDOM)
+# urdfdom's public header includes tinyxml.h, but urdfdom.pc does not list TinyXML.
+pkg_check_modules(COGBAXTER_TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+target_link_libraries(PkgConfig::COGBAXTER_URDFDOM INTERFACE PkgConfig::COGBAXTER_TINYXML)
 add_library(cogbaxter::bullet ALIAS PkgConfig::COGBAXTER_BULLET)
 
 find_path(COGBAXTER_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)

@@ -12,3 +12,7 @@ function(cogbaxter_add_gtest module)
   target_compile_definitions(${target} PRIVATE COGBAXTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${target} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 30)
 endfunction()
+
+cogbaxter_add_gtest(kinematics
+  SOURCES kinematics/test_urdf_chain.cc kinematics/test_chain.cc kinematics/test_ik.cc
+  LIBS cogbaxter_kinematics)
