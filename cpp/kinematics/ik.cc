@@ -363,8 +363,8 @@ IkResult IkSolver::search(const Eigen::Isometry3d& X_BaseTarget, const Eigen::Ve
   }
   if (free_far >= kUnreachableAfter && free_far == free_attempts) {
     std::ostringstream s;
-    s << "no configuration attains the pose, even ignoring the joint limits (" << free_attempts
-      << " limit-free attempts stalled away from it)";
+    s << "no configuration found that attains the pose, even ignoring the joint limits ("
+      << free_attempts << " limit-free attempts stalled more than " << kFar << " from it)";
     return finish(IkStatus::unreachable, best_q_, s.str());
   }
   std::ostringstream s;

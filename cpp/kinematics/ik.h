@@ -27,7 +27,10 @@ namespace cogbaxter::kinematics {
 
 enum class IkStatus {
   success,       ///< q attains the target within the tolerance and respects the limits
-  unreachable,   ///< no configuration attains the target, even ignoring the joint limits
+  /// the target is beyond the chain's reach, or several limit-free attempts from random
+  /// configurations all stalled away from it: no configuration attains it, even ignoring the
+  /// joint limits (a verdict from the search, not a proof, unless beyond the reach)
+  unreachable,
   joint_limits,  ///< configurations outside the joint limits attain it; none inside was found
   timeout,       ///< the time or attempt budget ran out before either answer was established
 };

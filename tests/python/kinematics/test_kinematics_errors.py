@@ -1,0 +1,117 @@
+"""Bad input from Python raises a clear error naming the argument, never crashes.
+
+Mirrors tests/cpp/kinematics/test_ik.cc (BadArgumentsAreRejected) and test_urdf_chain.cc.
+"""
+
+import numpy as np
+import pytest
+
+import cogbaxter
+from cogbaxter import kinematics
+from cogbaxter.kinematics import Chain, IkOptions, IkSolver
+
+
+@pytest.fixture(scope="module")
+def arm():
+    return kinematics.baxter_chain("left")
+
+
+@pytest.fixture(scope="module")
+def solver(arm):
+    return IkSolver(arm)
+
+
+def test_configuration_shape_dtype_contiguity_and_values(arm):
+    with pytest.raises(ValueError, match=r"q: expected shape \(7,\), got \(6,\)"):
+        arm.fk(np.zeros(6))
+    with pytest.raises(ValueError, match=r"q: expected shape \(N, 7\), got \(3, 6\)"):
+        arm.fk_batch(np.zeros((3, 6)))
+    with pytest.raises(ValueError, match="q: element 3 is NaN"):
+        arm.fk(np.array([0, 0, 0, np.nan, 0, 0, 0.0]))
+    with pytest.raises(ValueError, match="q: element 8 is infinite"):
+        arm.fk_batch(np.array([[0.0] * 7, [0, np.inf, 0, 0, 0, 0, 0]]))
+    with pytest.raises(TypeError, match="q: expected a float64 array, got float32"):
+        arm.jacobian(np.zeros(7, dtype=np.float32))
+    with pytest.raises(ValueError, match="C-contiguous"):
+        arm.fk_batch(np.zeros((7, 4)).T)
+    with pytest.raises(TypeError, match="q: expected an array of numbers, got str"):
+        arm.link_poses("seven")
+
+
+def test_batch_output_buffer_is_checked(arm):
+    q = np.zeros((2, 7))
+    with pytest.raises(ValueError, match=r"out: expected shape \(2, 4, 4\)"):
+        arm.fk_batch(q, out=np.zeros((3, 4, 4)))
+    with pytest.raises(TypeError, match="out: expected a float64 array"):
+        arm.fk_batch(q, out=np.zeros((2, 4, 4), dtype=np.float32))
+    read_only = np.zeros((2, 4, 4))
+    read_only.flags.writeable = False
+    with pytest.raises(ValueError, match="out: array is read-only"):
+        arm.fk_batch(q, out=read_only)
+
+
+def test_target_pose_must_be_a_rigid_transform(solver, arm):
+    seed = arm.mid_configuration()
+    with pytest.raises(ValueError, match=r"target: expected shape \(4, 4\), got \(3, 4\)"):
+        solver.solve(np.eye(4)[:3], seed)
+    bottom = np.eye(4)
+    bottom[3, 0] = 1.0
+    with pytest.raises(ValueError, match=r"target: last row must be \[0, 0, 0, 1\]"):
+        solver.solve(bottom, seed)
+    sheared = np.eye(4)
+    sheared[0, 1] = 0.2
+    with pytest.raises(ValueError, match="target: rotation part is not a rotation matrix"):
+        solver.solve(sheared, seed)
+    mirrored = np.diag([-1.0, 1.0, 1.0, 1.0])
+    with pytest.raises(ValueError, match="not a rotation matrix"):
+        solver.solve(mirrored, seed)
+    with pytest.raises(ValueError, match="target: element 5 is NaN"):
+        nan = np.eye(4)
+        nan[1, 1] = np.nan
+        solver.solve(nan, seed)
+
+
+def test_seed_must_lie_within_the_limits(solver, arm):
+    seed = arm.mid_configuration()
+    seed[3] = -0.3
+    with pytest.raises(
+        ValueError, match=r"seed: left_e1 = -0.3 is outside its limits \[-0.05, 2.618\]"
+    ):
+        solver.solve(np.eye(4), seed)
+    with pytest.raises(ValueError, match=r"seed: expected shape \(7,\)"):
+        solver.solve_top_down([0.5, 0.5, 0.0], 0.0, np.zeros(8))
+
+
+def test_options_and_top_down_arguments_are_checked(solver, arm):
+    seed = arm.mid_configuration()
+    with pytest.raises(ValueError, match="tolerance must be a positive"):
+        solver.solve(np.eye(4), seed, IkOptions(tolerance=-1.0))
+    with pytest.raises(ValueError, match="timeout must be positive"):
+        solver.solve(np.eye(4), seed, IkOptions(timeout=0.0))
+    with pytest.raises(ValueError, match="max_attempts must be >= 0"):
+        solver.solve(np.eye(4), seed, IkOptions(max_attempts=-2))
+    with pytest.raises(ValueError, match="random_seed"):
+        IkOptions(random_seed=-1)
+    with pytest.raises(ValueError, match=r"yaw_symmetry must be in 1\.\.360"):
+        solver.solve_top_down([0.5, 0.5, 0.0], 0.0, seed, yaw_symmetry=0)
+    with pytest.raises(TypeError, match="yaw_symmetry: expected an int"):
+        solver.solve_top_down([0.5, 0.5, 0.0], 0.0, seed, yaw_symmetry=4.0)
+    with pytest.raises(ValueError, match="yaw: not finite"):
+        solver.solve_top_down([0.5, 0.5, 0.0], float("nan"), seed)
+    with pytest.raises(ValueError, match=r"position: expected shape \(3,\)"):
+        solver.solve_top_down([0.5, 0.5], 0.0, seed)
+
+
+def test_model_problems_raise_cogbaxter_errors(tmp_path):
+    with pytest.raises(cogbaxter.CogbaxterError, match="cannot open URDF file"):
+        Chain.from_urdf(tmp_path / "missing.urdf", "base", "tip")
+    broken = tmp_path / "broken.urdf"
+    broken.write_text('<robot name="r">\n  <link name="a">\n</robot>\n')
+    with pytest.raises(cogbaxter.CogbaxterError, match=r"broken.urdf:\d+:\d+: malformed XML"):
+        Chain.from_urdf(broken, "a", "a")
+    with pytest.raises(cogbaxter.CogbaxterError, match=r"<mine>: not a valid URDF"):
+        Chain.from_urdf_string(
+            '<robot name="r"><joint name="j" type="fixed"/></robot>', "a", "b", "<mine>"
+        )
+    with pytest.raises(cogbaxter.CogbaxterError, match="has no link named 'nowhere'"):
+        kinematics.baxter_chain("left").link_index("nowhere")
