@@ -102,6 +102,7 @@ struct Stats {
   int successes = 0;
   double success_time = 0.0;
   int rejected = 0;  // claimed successes that failed the independent check
+  long long iterations = 0, attempts = 0;  // cogbaxter's solver only
 
   void add(bool ok, double t) {
     times.push_back(t);
@@ -130,7 +131,10 @@ struct Stats {
       << ", \"mean_success\": " << (successes ? success_time / successes : 0.0)
       << ", \"p25\": " << quantile(0.25) << ", \"p50\": " << quantile(0.5)
       << ", \"p75\": " << quantile(0.75) << ", \"p99\": " << quantile(0.99)
-      << ", \"max\": " << sorted.back() << "}";
+      << ", \"max\": " << sorted.back()
+      << ", \"iterations_mean\": " << static_cast<double>(iterations) / static_cast<double>(times.size())
+      << ", \"attempts_mean\": " << static_cast<double>(attempts) / static_cast<double>(times.size())
+      << "}";
     return s.str();
   }
 };
@@ -241,6 +245,8 @@ int main(int argc, char** argv) {
         ++ours.rejected;
       }
       ours.add(ok, t);
+      ours.iterations += r.iterations;
+      ours.attempts += r.attempts;
     }
     if (args.kdl) {
       const KDL::Frame target = to_kdl(X);

@@ -40,10 +40,10 @@ std::shared_ptr<const Chain> Chain::from_urdf_string(const std::string& xml,
   return std::make_shared<const Chain>(chain_from_urdf_string(xml, base, tip, source));
 }
 
-Chain::Step Chain::make_step(const Eigen::Isometry3d& X_pre, const ChainLink& link, int joint) {
-  Step step;
-  step.R_pre = X_pre.linear();
-  step.p_pre = X_pre.translation();
+Chain::LinkStep Chain::make_link_step(const ChainLink& link, int joint) {
+  LinkStep step;
+  step.R_pre = link.X_ParentJoint.linear();
+  step.p_pre = link.X_ParentJoint.translation();
   step.joint = link.type == JointType::fixed ? -1 : joint;
   step.revolute = link.type == JointType::revolute || link.type == JointType::continuous;
   const Eigen::Vector3d& a = link.axis;
@@ -59,25 +59,35 @@ Chain::Chain(ChainDescription description)
     : description_(std::move(description)), kdl_(to_kdl_chain(description_)) {
   if (description_.links.empty()) throw std::invalid_argument("Chain: the chain has no links");
   std::vector<double> lower, upper, velocity, effort;
-  Eigen::Isometry3d X_pending = Eigen::Isometry3d::Identity();  // fixed links since the last joint
+  // Fixed transform accumulated since the last movable joint, starting from that joint's
+  // turned frame (or the base).
+  Eigen::Isometry3d X_pending = Eigen::Isometry3d::Identity();
+  Eigen::Matrix3d B_last = Eigen::Matrix3d::Identity();  // the last joint's turn
   bool first_joint = true;
   for (const ChainLink& link : description_.links) {
     link_names_.push_back(link.link);
     const int joint = static_cast<int>(joint_names_.size());
-    link_steps_.push_back(make_step(link.X_ParentJoint, link, joint));
-    if (link.type == JointType::fixed) {
-      X_pending = X_pending * link.X_ParentJoint;
-      continue;
-    }
-    const Eigen::Isometry3d X_pre = X_pending * link.X_ParentJoint;
+    link_steps_.push_back(make_link_step(link, joint));
+    X_pending = X_pending * link.X_ParentJoint;
+    if (link.type == JointType::fixed) continue;
+
+    // B turns z onto the joint axis, so that Rot(axis, q) = B Rz(q) B^T (likewise for a
+    // translation); B^T is folded into the next joint's fixed transform.
+    const Eigen::Matrix3d B = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), link.axis)
+                                  .toRotationMatrix();
+    JointStep step;
+    step.R_pre = B_last.transpose() * X_pending.linear() * B;
+    step.p_pre = B_last.transpose() * X_pending.translation();
+    step.revolute = link.type != JointType::prismatic;
+    joint_steps_.push_back(step);
     if (first_joint) {
-      p_BaseFirstJoint_ = X_pre.translation();
+      p_BaseFirstJoint_ = X_pending.translation();
       first_joint = false;
     } else {
-      reach_ += X_pre.translation().norm();
+      reach_ += X_pending.translation().norm();
     }
-    joint_steps_.push_back(make_step(X_pre, link, joint));
     X_pending.setIdentity();
+    B_last = B;
     joint_names_.push_back(link.joint);
     is_angle_.push_back(link.type != JointType::prismatic);
     lower.push_back(link.lower);
@@ -88,7 +98,8 @@ Chain::Chain(ChainDescription description)
       reach_ += std::max(std::abs(link.lower), std::abs(link.upper));
     }
   }
-  X_LastJointTip_ = X_pending;
+  R_LastJointTip_ = B_last.transpose() * X_pending.linear();
+  p_LastJointTip_ = B_last.transpose() * X_pending.translation();
   if (first_joint) {
     p_BaseFirstJoint_ = X_pending.translation();
   } else {
@@ -121,36 +132,51 @@ Eigen::VectorXd Chain::mid_configuration() const {
   return q;
 }
 
-Eigen::Vector3d Chain::apply(const Step& step, const double* q, Eigen::Matrix3d& R,
-                             Eigen::Vector3d& p) {
-  p.noalias() += R * step.p_pre;
-  const Eigen::Vector3d axis = R * step.axis_pre;
-  if (step.joint < 0) {
-    R = R * step.R_pre;
-  } else if (step.revolute) {
-    const double c = std::cos(q[step.joint]);
-    const double s = std::sin(q[step.joint]);
-    const Eigen::Matrix3d M = step.K0 + c * step.Kc + s * step.Ks;
-    R = R * M;
-  } else {
-    R = R * step.R_pre;
-    p.noalias() += q[step.joint] * axis;
-  }
-  return axis;
-}
-
-void Chain::fk(const double* q, Eigen::Matrix3d& R, Eigen::Vector3d& p) const {
+void Chain::run(const double* q, Eigen::Matrix3d& R, Eigen::Vector3d& p, Jacobian* J) const {
   R.setIdentity();
   p.setZero();
-  for (const Step& step : joint_steps_) apply(step, q, R, p);
-  p.noalias() += R * X_LastJointTip_.translation();
-  R = R * X_LastJointTip_.linear();
+  for (std::size_t j = 0; j < joint_steps_.size(); ++j) {
+    const JointStep& step = joint_steps_[j];
+    p.noalias() += R * step.p_pre;
+    R = R * step.R_pre;
+    const double qj = q[j];
+    if (step.revolute) {
+      // R Rz(q): the x and y columns turn by q about z.
+      const double c = std::cos(qj), s = std::sin(qj);
+      const Eigen::Vector3d x = R.col(0);
+      R.col(0) = c * x + s * R.col(1);
+      R.col(1) = c * R.col(1) - s * x;
+    } else {
+      p.noalias() += qj * R.col(2);
+    }
+    if (J != nullptr) {
+      // Angular rows: the joint axis (R's z column). Linear rows: the revolute joint's origin
+      // for now, replaced by axis x (tip - origin) once the tip is known.
+      auto column = J->col(static_cast<Eigen::Index>(j));
+      if (step.revolute) {
+        column.head<3>() = p;
+        column.tail<3>() = R.col(2);
+      } else {
+        column.head<3>() = R.col(2);
+        column.tail<3>().setZero();
+      }
+    }
+  }
+  p.noalias() += R * p_LastJointTip_;
+  R = R * R_LastJointTip_;
+  if (J == nullptr) return;
+  for (std::size_t j = 0; j < joint_steps_.size(); ++j) {
+    if (!joint_steps_[j].revolute) continue;
+    auto column = J->col(static_cast<Eigen::Index>(j));
+    const Eigen::Vector3d origin = column.head<3>();
+    column.head<3>() = column.tail<3>().cross(p - origin);
+  }
 }
 
 Eigen::Isometry3d Chain::forward_kinematics(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   Eigen::Matrix3d R;
   Eigen::Vector3d p;
-  fk(q.data(), R, p);
+  run(q.data(), R, p, nullptr);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = R;
   X.translation() = p;
@@ -162,7 +188,7 @@ void Chain::forward_kinematics_batch(const double* q, std::size_t count, double*
   Eigen::Matrix3d R;
   Eigen::Vector3d p;
   for (std::size_t i = 0; i < count; ++i) {
-    fk(q + i * n, R, p);
+    run(q + i * n, R, p, nullptr);
     store(R, p, X_BaseTip + 16 * i);
   }
 }
@@ -171,36 +197,28 @@ void Chain::link_poses(const Eigen::Ref<const Eigen::VectorXd>& q, double* X_Bas
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < link_steps_.size(); ++i) {
-    apply(link_steps_[i], q.data(), R, p);
+    const LinkStep& step = link_steps_[i];
+    p.noalias() += R * step.p_pre;
+    if (step.joint < 0) {
+      R = R * step.R_pre;
+    } else if (step.revolute) {
+      const double c = std::cos(q[step.joint]), s = std::sin(q[step.joint]);
+      const Eigen::Matrix3d M = step.K0 + c * step.Kc + s * step.Ks;
+      R = R * M;
+    } else {
+      p.noalias() += q[step.joint] * (R * step.axis_pre);
+      R = R * step.R_pre;
+    }
     store(R, p, X_BaseLink + 16 * i);
   }
 }
 
 Eigen::Isometry3d Chain::pose_and_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                           Eigen::Ref<Jacobian> J) const {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  // First pass: the angular rows get each joint's axis; the linear rows hold the joint origins
-  // until the tip position is known.
-  for (std::size_t j = 0; j < joint_steps_.size(); ++j) {
-    const Step& step = joint_steps_[j];
-    const Eigen::Vector3d axis = apply(step, q.data(), R, p);
-    if (step.revolute) {  // a rotation leaves the joint frame's origin, p, where it is
-      J.col(static_cast<Eigen::Index>(j)).head<3>() = p;
-      J.col(static_cast<Eigen::Index>(j)).tail<3>() = axis;
-    } else {
-      J.col(static_cast<Eigen::Index>(j)).head<3>() = axis;
-      J.col(static_cast<Eigen::Index>(j)).tail<3>().setZero();
-    }
-  }
-  p.noalias() += R * X_LastJointTip_.translation();
-  R = R * X_LastJointTip_.linear();
-  for (std::size_t j = 0; j < joint_steps_.size(); ++j) {
-    if (!joint_steps_[j].revolute) continue;
-    auto column = J.col(static_cast<Eigen::Index>(j));
-    const Eigen::Vector3d origin = column.head<3>();
-    column.head<3>() = column.tail<3>().cross(p - origin);
-  }
+                                           Jacobian& J) const {
+  J.resize(6, num_joints());  // a no-op when the caller sized it
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  run(q.data(), R, p, &J);
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.linear() = R;
   X.translation() = p;

@@ -5,8 +5,7 @@
 // A Chain is immutable once built, so any number of threads may share one; the IK solver's
 // mutable state lives apart, in an IkSolver (ik.h). The kinematics are evaluated by a compact
 // form of the chain compiled at construction (fixed joints folded into the next movable one,
-// each revolute joint's rotation pre-multiplied into three constant matrices), several times
-// faster than KDL's recursive solvers; to_kdl() gives the same chain for KDL's solvers, which
+// every joint axis turned to z), several times faster than KDL's recursive solvers; to_kdl() gives the same chain for KDL's solvers, which
 // the tests use as the reference.
 
 #include <Eigen/Core>
@@ -84,36 +83,44 @@ class Chain {
   /// (link_names().size(), 4, 4).
   void link_poses(const Eigen::Ref<const Eigen::VectorXd>& q, double* X_BaseLink) const;
   /// X_BaseTip and the Jacobian at q in one pass (the IK solver's inner step).
-  /// @param J resized to 6 x num_joints() by the caller.
+  /// @param J the Jacobian; sized 6 x num_joints() (allocation-free when it already is).
   Eigen::Isometry3d pose_and_jacobian(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                      Eigen::Ref<Jacobian> J) const;
+                                      Jacobian& J) const;
 
  private:
-  // One movable joint (or, in link_steps_, one link) of the compiled chain: the fixed
-  // transform from the previous frame to this joint's frame at q = 0, followed by the joint's
-  // motion. For a revolute joint, R_pre * Rot(axis, q) = K0 + cos(q) Kc + sin(q) Ks.
-  struct Step {
+  // A movable joint of the compiled chain. The frames between joints are turned so that
+  // every joint axis is z: the fixed transform from the previous joint's turned frame to this
+  // one's (the fixed links in between folded in), then a rotation about z or a translation
+  // along it. That makes one joint cost a 3x3 product and a turn of two columns.
+  struct JointStep {
     Eigen::Matrix3d R_pre;
     Eigen::Vector3d p_pre;
-    Eigen::Vector3d axis_pre;  // R_pre * axis: the axis in the previous frame
-    Eigen::Matrix3d K0, Kc, Ks;
-    int joint = -1;  // index in q, or -1 for a fixed link (link_steps_ only)
     bool revolute = false;
   };
-  static Step make_step(const Eigen::Isometry3d& X_pre, const ChainLink& link, int joint);
-  // Applies `step` to the running pose (R, p); returns the joint axis in the base frame.
-  static Eigen::Vector3d apply(const Step& step, const double* q, Eigen::Matrix3d& R,
-                               Eigen::Vector3d& p);
-  void fk(const double* q, Eigen::Matrix3d& R, Eigen::Vector3d& p) const;
+  // One link of link_poses(), in the URDF's own frames: the joint origin in the parent link
+  // frame, then the joint's motion about or along `axis`; for a revolute joint
+  // R_pre * Rot(axis, q) = K0 + cos(q) Kc + sin(q) Ks.
+  struct LinkStep {
+    Eigen::Matrix3d R_pre;
+    Eigen::Vector3d p_pre;
+    Eigen::Vector3d axis_pre;  // R_pre * axis
+    Eigen::Matrix3d K0, Kc, Ks;
+    int joint = -1;  // index in q, or -1 for a fixed joint
+    bool revolute = false;
+  };
+  static LinkStep make_link_step(const ChainLink& link, int joint);
+  // Runs the joint steps: the tip pose (R, p); with `J`, also the Jacobian.
+  void run(const double* q, Eigen::Matrix3d& R, Eigen::Vector3d& p, Jacobian* J) const;
 
   ChainDescription description_;
   KDL::Chain kdl_;
   std::vector<std::string> joint_names_, link_names_;
   std::vector<bool> is_angle_;
   Eigen::VectorXd lower_, upper_, velocity_, effort_;
-  std::vector<Step> joint_steps_;  // one per movable joint
-  Eigen::Isometry3d X_LastJointTip_ = Eigen::Isometry3d::Identity();
-  std::vector<Step> link_steps_;   // one per link
+  std::vector<JointStep> joint_steps_;  // one per movable joint
+  Eigen::Matrix3d R_LastJointTip_ = Eigen::Matrix3d::Identity();  // from the last turned frame
+  Eigen::Vector3d p_LastJointTip_ = Eigen::Vector3d::Zero();
+  std::vector<LinkStep> link_steps_;  // one per link
   double reach_ = 0.0;
   Eigen::Vector3d p_BaseFirstJoint_ = Eigen::Vector3d::Zero();
 };

@@ -20,9 +20,12 @@ constexpr double kTwoPi = 2.0 * kPi;
 constexpr int kMaxIterations = 60;
 // Every kWindow iterations an attempt whose squared error did not fall below kStall times its
 // value kWindow iterations earlier is abandoned as stuck in a local minimum.
-constexpr int kWindow = 8;
+constexpr int kWindow = 6;
 constexpr double kStall = 0.5;
-// Damping = 0.5 |e|^2 + kDampingFloor (Sugihara's choice plus a floor for singular poses).
+// Damping = kDamping |e|^2 + kDampingFloor: Sugihara's error-proportional damping (he uses
+// 1/2), with a smaller factor that took a third fewer iterations on the TRAC-IK protocol
+// (bench/ik.py), and a floor for singular poses.
+constexpr double kDamping = 0.05;
 constexpr double kDampingFloor = 1e-9;
 // A limit-free attempt that stalls farther than this from the target is evidence that the
 // target is out of reach; kUnreachableAfter of those, and none that converged, settle it.
@@ -42,8 +45,20 @@ double now_seconds() {
 void pose_error(const Eigen::Isometry3d& X, const Eigen::Isometry3d& X_target,
                 Eigen::Matrix<double, 6, 1>& e) {
   e.head<3>() = X_target.translation() - X.translation();
-  const Eigen::AngleAxisd rotation(X_target.linear() * X.linear().transpose());
-  e.tail<3>() = rotation.angle() * rotation.axis();
+  const Eigen::Matrix3d E = X_target.linear() * X.linear().transpose();
+  // Log map: E - E^T = 2 sin(angle) [axis]x. Away from a half turn, atan2 of sine and cosine is
+  // accurate at every angle, including tiny ones; near a half turn the sine carries no axis
+  // information and Eigen's quaternion route is used instead.
+  const double cosine = 0.5 * (E.trace() - 1.0);
+  const Eigen::Vector3d v(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
+  if (cosine > -0.99) {
+    const double two_sine = v.norm();
+    const double angle = std::atan2(0.5 * two_sine, cosine);
+    e.tail<3>() = two_sine > 1e-300 ? (angle / two_sine) * v : 0.5 * v;
+  } else {
+    const Eigen::AngleAxisd rotation(E);
+    e.tail<3>() = rotation.angle() * rotation.axis();
+  }
 }
 
 std::uint64_t splitmix64(std::uint64_t& state) {
@@ -228,36 +243,36 @@ IkSolver::Attempt IkSolver::run_attempt(Mode mode, const Eigen::Isometry3d& X_Ba
       out.timed_out = true;
       return out;
     }
-    const double damping = 0.5 * out.squared_norm + kDampingFloor;
+    const double damping = kDamping * out.squared_norm + kDampingFloor;
     switch (mode) {
       case Mode::free: {
-        A_.noalias() = J_ * J_.transpose();
+        A_.noalias() = J_.lazyProduct(J_.transpose());
         A_.diagonal().array() += damping;
-        dq_.noalias() = J_.transpose() * A_.llt().solve(e_);
+        dq_.noalias() = J_.transpose().lazyProduct(A_.llt().solve(e_));
         q_ += dq_;
         break;
       }
       case Mode::clamped: {
-        A_.noalias() = J_ * J_.transpose();
+        A_.noalias() = J_.lazyProduct(J_.transpose());
         A_.diagonal().array() += damping;
-        dq_.noalias() = J_.transpose() * A_.llt().solve(e_);
+        dq_.noalias() = J_.transpose().lazyProduct(A_.llt().solve(e_));
         q_trial_ = q_ + dq_;
         // Joints that the step drives into a limit they already sit on are dropped from the
         // step, which is then recomputed with the remaining joints.
         bool pinned = false;
-        J_step_ = J_;
         for (int j = 0; j < n; ++j) {
           const bool at_lower = q_(j) <= chain.lower()(j) && dq_(j) < 0.0;
           const bool at_upper = q_(j) >= chain.upper()(j) && dq_(j) > 0.0;
           if (at_lower || at_upper) {
+            if (!pinned) J_step_ = J_;
             J_step_.col(j).setZero();
             pinned = true;
           }
         }
         if (pinned) {
-          A_.noalias() = J_step_ * J_step_.transpose();
+          A_.noalias() = J_step_.lazyProduct(J_step_.transpose());
           A_.diagonal().array() += damping;
-          dq_.noalias() = J_step_.transpose() * A_.llt().solve(e_);
+          dq_.noalias() = J_step_.transpose().lazyProduct(A_.llt().solve(e_));
           q_trial_ = q_ + dq_;
         }
         project_into_limits(q_trial_);
@@ -271,9 +286,9 @@ IkSolver::Attempt IkSolver::run_attempt(Mode mode, const Eigen::Isometry3d& X_Ba
                                                               : 1.0;
         }
         J_step_.noalias() = J_ * scale_.asDiagonal();
-        A_.noalias() = J_step_ * J_step_.transpose();
+        A_.noalias() = J_step_.lazyProduct(J_step_.transpose());
         A_.diagonal().array() += damping;
-        dq_.noalias() = J_step_.transpose() * A_.llt().solve(e_);
+        dq_.noalias() = J_step_.transpose().lazyProduct(A_.llt().solve(e_));
         theta_ += dq_;
         for (int j = 0; j < n; ++j) {
           const double lo = chain.lower()(j), hi = chain.upper()(j);
