@@ -49,6 +49,8 @@ def ik_bench_executable() -> Path:
 def run_ik_bench(arguments: list[str]) -> dict:
     command = [str(ik_bench_executable()), "--urdf", str(kinematics.baxter_urdf_path())]
     output = subprocess.run(command + arguments, check=True, capture_output=True, text=True)
+    for line in output.stderr.splitlines():  # failures on targets reachable by construction
+        print(f"    {line}")
     return json.loads(output.stdout)
 
 

@@ -244,6 +244,11 @@ int main(int argc, char** argv) {
         ok = false;
         ++ours.rejected;
       }
+      if (!ok && args.targets.empty()) {  // protocol targets are reachable by construction
+        std::cerr << "ik_bench: cogbaxter failed on target " << i << ": "
+                  << kin::to_string(r.status) << " after " << r.attempts << " attempts, "
+                  << t * 1e3 << " ms: " << r.message << "\n";
+      }
       ours.add(ok, t);
       ours.iterations += r.iterations;
       ours.attempts += r.attempts;
