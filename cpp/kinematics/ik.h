@@ -91,7 +91,7 @@ class IkSolver {
   /// fingers close along (sin yaw, -cos yaw, 0)). With `yaw_symmetry` k > 1 the yaws
   /// yaw + 2 pi i / k (i = 0..k-1) are all acceptable (k = 4 for a cube) and the solution
   /// nearest the seed (Euclidean in joint space) among those found is returned; each yaw gets
-  /// an equal share of the timeout.
+  /// an equal share of the timeout and the whole attempt budget.
   /// @throws std::invalid_argument as solve, or for a non-finite position or yaw, or
   ///   yaw_symmetry outside 1..360.
   IkResult solve_top_down(const Eigen::Vector3d& p_BaseTip, double yaw, int yaw_symmetry,

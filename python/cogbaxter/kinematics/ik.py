@@ -176,7 +176,8 @@ class IkSolver:
             seed: as for :meth:`solve`.
             yaw_symmetry: k > 1 accepts every yaw ``yaw + 2 pi i / k``: 4 for a cube, 2 for a
                 box. The solution nearest the seed (Euclidean in joint space) among those found
-                is returned; each candidate yaw gets an equal share of the timeout.
+                is returned; each candidate yaw gets an equal share of the timeout and the
+                whole attempt budget.
             options: as for :meth:`solve`.
         """
         if not isinstance(yaw_symmetry, int) or isinstance(yaw_symmetry, bool):

@@ -112,6 +112,7 @@ def test_each_arm_reaches_its_own_and_the_shared_table_top_down(arm):
     assert lowest - layout.TABLE_TOP_Z > 0.2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("arm", kinematics.ARMS)
 def test_no_arm_reaches_the_other_arms_table(arm):
     chain = kinematics.baxter_chain(arm)
