@@ -147,7 +147,7 @@ void IkSolver::check_seed(const Eigen::Ref<const Eigen::VectorXd>& seed,
     if (seed(j) < chain.lower()(j) - kSeedSlack || seed(j) > chain.upper()(j) + kSeedSlack) {
       std::ostringstream s;
       s << "seed: " << name << " = " << seed(j) << " is outside its limits [" << chain.lower()(j)
-        << ", " << chain.upper()(j) << "]";
+        << ", " << chain.upper()(j) << "] (clip measured joints to the limits first)";
       throw std::invalid_argument(s.str());
     }
     out(j) = std::clamp(seed(j), chain.lower()(j), chain.upper()(j));
@@ -292,8 +292,9 @@ IkSolver::Attempt IkSolver::run_attempt(Mode mode, const Eigen::Isometry3d& X_Ba
         theta_ += dq_;
         for (int j = 0; j < n; ++j) {
           const double lo = chain.lower()(j), hi = chain.upper()(j);
+          // The clamp only guards against rounding past a limit.
           q_(j) = std::isfinite(lo) && std::isfinite(hi)
-                      ? 0.5 * (lo + hi) + 0.5 * (hi - lo) * std::sin(theta_(j))
+                      ? std::clamp(0.5 * (lo + hi) + 0.5 * (hi - lo) * std::sin(theta_(j)), lo, hi)
                       : theta_(j);
         }
         break;

@@ -127,6 +127,8 @@ class IkSolver:
 
     def __init__(self, chain: Chain) -> None:
         """Creates the workspace for ``chain`` (which it keeps alive)."""
+        if not isinstance(chain, Chain):
+            raise TypeError(f"chain: expected a kinematics.Chain, got {type(chain).__name__}")
         self._chain = chain
         self._core = _kin.IkSolver(chain._core)
         self._lock = threading.Lock()

@@ -82,6 +82,11 @@ def test_seed_must_lie_within_the_limits(solver, arm):
         solver.solve_top_down([0.5, 0.5, 0.0], 0.0, np.zeros(8))
 
 
+def test_solver_needs_a_chain():
+    with pytest.raises(TypeError, match=r"chain: expected a kinematics\.Chain, got str"):
+        IkSolver("left")
+
+
 def test_options_and_top_down_arguments_are_checked(solver, arm):
     seed = arm.mid_configuration()
     with pytest.raises(ValueError, match="tolerance must be a positive"):
