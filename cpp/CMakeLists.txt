@@ -10,7 +10,9 @@ target_link_libraries(cogbaxter_common INTERFACE Eigen3::Eigen)
 
 add_subdirectory(kinematics)
 
-pybind11_add_module(_core MODULE core_py.cc)
+# No link-time optimisation: the hot code lives in the static module libraries, which LTO of
+# the binding layer does not reach, and LTO would cost every rebuild ~20 s of linking.
+pybind11_add_module(_core MODULE NO_EXTRAS core_py.cc)
 target_sources(_core PRIVATE kinematics/kinematics_py.cc)
 target_link_libraries(_core PRIVATE cogbaxter_common cogbaxter::warnings)
 target_link_libraries(_core PRIVATE cogbaxter_kinematics)
