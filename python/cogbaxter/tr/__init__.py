@@ -1,0 +1,1 @@
+"""The TR language: a TeleoR-compatible multi-tasking teleo-reactive interpreter."""

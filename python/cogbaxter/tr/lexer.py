@@ -1,0 +1,214 @@
+"""The TeleoR lexer: source text to tokens that carry their position.
+
+Besides the usual token kinds it records two layout facts the parser needs (QuLog/TeleoR 1.0
+reference manual, "Programs"): whether a token starts at the left end of a line (a program
+item starts there; continuation lines are indented), and whether whitespace precedes it (a
+compound term's ``(`` must follow its functor immediately: ``f(X)`` is a call, ``f (X)`` is
+not).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from enum import Enum
+
+from cogbaxter.errors import SourceError
+
+
+class Kind(Enum):
+    """Token kinds."""
+
+    VAR = "variable"
+    ATOM = "atom"
+    INT = "integer"
+    FLOAT = "number"
+    STRING = "string"
+    PUNCT = "symbol"
+    END = "end of item"
+
+
+@dataclass(frozen=True, slots=True)
+class Token:
+    """A token.
+
+    Attributes:
+        kind: what sort of token it is.
+        text: the source text (for ATOM: the atom's name, quotes removed; for STRING: the
+            value; for PUNCT: the symbol).
+        value: the number for INT/FLOAT tokens, else None.
+        offset: 0-based character offset of its first character.
+        line: 1-based line number.
+        column: 1-based column.
+        spaced: whitespace or a comment precedes it.
+        quoted: an atom written in single quotes (never a reserved word).
+    """
+
+    kind: Kind
+    text: str
+    value: int | float | None
+    offset: int
+    line: int
+    column: int
+    spaced: bool
+    quoted: bool = False
+
+    def describe(self) -> str:
+        """How error messages name this token."""
+        if self.kind is Kind.END:
+            return "the end of the item"
+        if self.kind is Kind.STRING:
+            return f'string "{self.text}"'
+        if self.kind is Kind.PUNCT:
+            return f"'{self.text}'"
+        return f"{self.kind.value} '{self.text}'"
+
+
+# Longest symbols first so that e.g. '~+>' wins over '~'.
+_SYMBOLS = sorted(
+    [
+        "::=", "::", ":=", "+:=", "-:=", "~+>", "~>", "<=", "=>", "->", "==", "\\==", "\\=",
+        "=?", "<>?", "<>", "++?", "++", "=<", ">=", ">", "<", "=", "@=<", "@>=", "@<", "@>",
+        "=@", "**", "*", "//", "/", "+", "-", "/\\", "\\/", "\\", "#", "$", "&", ";", ",..",
+        "..", "||", "|", ":", "?-", "??", "?", "!", ">>>", "<<<", ">>", "<<", ".", "(", ")",
+        "[", "]", "{", "}", ",", "@", "^",
+    ],
+    key=len,
+    reverse=True,
+)
+_SYMBOL_RE = "|".join(re.escape(symbol) for symbol in _SYMBOLS)
+
+_TOKEN_RE = re.compile(
+    r"""
+    (?P<ws>[ \t\r\f\v]+|\n)
+  | (?P<comment>%[^\n]*|/\*(?:.|\n)*?\*/)
+  | (?P<float>\d+\.\d+(?:[eE][+-]?\d+)?|\d+[eE][+-]?\d+)
+  | (?P<radix>0x[0-9a-fA-F]+|0o[0-7]+|0b[01]+|\d+'[0-9a-zA-Z]+)
+  | (?P<int>\d+)
+  | (?P<var>[A-Z_][A-Za-z0-9_]*)
+  | (?P<word>[a-z][A-Za-z0-9_]*)
+  | (?P<qatom>'(?:[^'\\\n]|''|\\.)*')
+  | (?P<string>"(?:[^"\\]|\\.)*")
+  | (?P<symbol>"""
+    + _SYMBOL_RE
+    + r""")
+    """,
+    re.VERBOSE | re.DOTALL,
+)
+
+_ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "a": "\a", "b": "\b", "f": "\f", "v": "\v",
+            "e": "\x1b", "s": " ", "d": "\x7f", "\\": "\\", "'": "'", '"': '"', "0": "\0"}
+
+
+def _unescape(body: str, source: str, text: str, offset: int) -> str:
+    out = []
+    index = 0
+    while index < len(body):
+        char = body[index]
+        if char != "\\":
+            out.append(char)
+            index += 1
+            continue
+        index += 1
+        escape = body[index]
+        if escape.lower() == "x" and index + 2 < len(body) + 1:
+            digits = body[index + 1 : index + 3]
+            try:
+                out.append(chr(int(digits, 16)))
+            except ValueError:
+                raise SourceError.at(
+                    f"bad hexadecimal escape '\\x{digits}'", source, text, offset + index
+                ) from None
+            index += 3
+            continue
+        if escape.lower() not in _ESCAPES and escape not in _ESCAPES:
+            raise SourceError.at(f"unknown escape '\\{escape}'", source, text, offset + index)
+        out.append(_ESCAPES.get(escape, _ESCAPES.get(escape.lower(), escape)))
+        index += 1
+    return "".join(out)
+
+
+def _radix_value(lexeme: str) -> int:
+    if lexeme[:2] in ("0x", "0o", "0b"):
+        return int(lexeme[2:], {"0x": 16, "0o": 8, "0b": 2}[lexeme[:2]])
+    base_text, digits = lexeme.split("'", 1)
+    base = int(base_text)
+    if base == 0:
+        return ord(digits[0])
+    if not 2 <= base <= 36:
+        raise ValueError(f"base {base} is outside 2..36")
+    return int(digits, base)
+
+
+def tokenize(text: str, source: str = "<string>") -> list[Token]:
+    """Splits ``text`` into tokens, ending with one END token.
+
+    Raises:
+        SourceError: on a character that starts no token, an unterminated string or quoted
+            atom, or a malformed number.
+    """
+    tokens: list[Token] = []
+    position = 0
+    line = 1
+    line_start = 0
+    spaced = True
+    length = len(text)
+    match = _TOKEN_RE.match
+    while position < length:
+        found = match(text, position)
+        if found is None:
+            char = text[position]
+            if char in "'\"":
+                raise SourceError.at(
+                    f"unterminated {'quoted atom' if char == chr(39) else 'string'}",
+                    source, text, position,
+                )
+            raise SourceError.at(f"unexpected character {char!r}", source, text, position)
+        group = found.lastgroup
+        lexeme = found.group()
+        column = position - line_start + 1
+        if group == "ws":
+            if lexeme == "\n":
+                line += 1
+                line_start = position + 1
+            spaced = True
+        elif group == "comment":
+            newlines = lexeme.count("\n")
+            if newlines:
+                line += newlines
+                line_start = position + lexeme.rfind("\n") + 1
+            spaced = True
+        else:
+            if group == "int":
+                token = Token(Kind.INT, lexeme, int(lexeme), position, line, column, spaced)
+            elif group == "radix":
+                try:
+                    value = _radix_value(lexeme)
+                except ValueError as exc:
+                    raise SourceError.at(
+                        f"malformed number {lexeme!r}: {exc}", source, text, position
+                    ) from exc
+                token = Token(Kind.INT, lexeme, value, position, line, column, spaced)
+            elif group == "float":
+                token = Token(Kind.FLOAT, lexeme, float(lexeme), position, line, column, spaced)
+            elif group == "var":
+                token = Token(Kind.VAR, lexeme, None, position, line, column, spaced)
+            elif group == "word":
+                token = Token(Kind.ATOM, lexeme, None, position, line, column, spaced)
+            elif group == "qatom":
+                name = _unescape(lexeme[1:-1].replace("''", "'"), source, text, position + 1)
+                token = Token(Kind.ATOM, name, None, position, line, column, spaced, True)
+            elif group == "string":
+                value_text = _unescape(lexeme[1:-1], source, text, position + 1)
+                token = Token(Kind.STRING, value_text, None, position, line, column, spaced)
+            else:
+                token = Token(Kind.PUNCT, lexeme, None, position, line, column, spaced)
+            tokens.append(token)
+            spaced = False
+            if group == "string" and "\n" in lexeme:
+                line += lexeme.count("\n")
+                line_start = position + lexeme.rfind("\n") + 1
+        position = found.end()
+    column = position - line_start + 1
+    tokens.append(Token(Kind.END, "", None, length, line, column, True))
+    return tokens
