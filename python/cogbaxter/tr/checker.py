@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
 
+from cogbaxter.errors import SourceError
 from cogbaxter.tr import tree as t
 from cogbaxter.tr.symbols import OVERLAP_HOOK, Key, Symbols
 from cogbaxter.tr.types import AnyType, ListType, Type, constant_value
@@ -90,11 +91,15 @@ def rule_action_exprs(rule: t.TRRule) -> list[t.Expr]:
 class Checker:
     """Runs every check over a program's symbol table; errors go to ``symbols.errors``."""
 
-    def __init__(self, symbols: Symbols) -> None:
+    def __init__(self, symbols: Symbols, source: str | None = None,
+                 text: str | None = None) -> None:
         self.symbols = symbols
+        self.source = symbols.source if source is None else source
+        self.text = symbols.text if text is None else text
+        self.errors = symbols.errors if source is None else []
 
     def error(self, message: str, pos: int) -> None:
-        self.symbols.error(message, pos)
+        self.errors.append(SourceError.at(message, self.source, self.text, pos))
 
     # -- entry point ----------------------------------------------------------------------
 

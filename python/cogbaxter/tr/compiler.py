@@ -1012,17 +1012,19 @@ class Compiler:
                 result = code.fresh("_t")
                 code.emit(f"{result} = {self.function_name(key)}({', '.join(args)})")
                 return result
-            try:
-                return self.const(static_value(expr))
-            except _NotStaticError:
-                pass
+            if _is_pattern(expr, self.symbols):
+                try:
+                    return self.const(static_value(expr))
+                except _NotStaticError:
+                    pass
             args = [self.term(arg, env) for arg in expr.args]
             return f"({', '.join([self.const(atom(expr.name)), *args])},)"
         if isinstance(expr, t.ListExpr):
-            try:
-                return self.const(static_value(expr))
-            except _NotStaticError:
-                pass
+            if _is_pattern(expr, self.symbols):
+                try:
+                    return self.const(static_value(expr))
+                except _NotStaticError:
+                    pass
             items = [self.term(item, env) for item in expr.items]
             result = self.term(expr.tail, env) if expr.tail is not None else "NIL"
             for item in reversed(items):

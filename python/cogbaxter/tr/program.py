@@ -22,7 +22,7 @@ from cogbaxter.tr.parser import parse, parse_expr, parse_goal
 from cogbaxter.tr.procedures import ProcedureCode, compile_procedures
 from cogbaxter.tr.runtime import EvalError
 from cogbaxter.tr.symbols import PRELUDE, Key, Symbols, build_symbols
-from cogbaxter.tr.terms import NIL, QString, Term, atom, format_term, make_list
+from cogbaxter.tr.terms import NIL, QString, Term, atom, format_term, list_items, make_list
 
 
 class ProgramError(SourceError):
@@ -144,6 +144,11 @@ class Program:
             resources=symbols.resource_type is not None,
         )
 
+    def declares_percept(self, name: str, arity: int) -> bool:
+        """Whether the program declares ``tel_percept name(...)`` with ``arity`` arguments."""
+        info = self.symbols.relations.get((name, arity))
+        return info is not None and info.kind == "percept"
+
     def new_beliefs(self) -> Beliefs:
         """An empty belief store with the program's initial ``dyn`` facts."""
         beliefs = Beliefs(self.machine.relation_arities)
@@ -198,23 +203,57 @@ class Program:
 
     # -- queries --------------------------------------------------------------------------
 
+    def relation(self, key: Key) -> Any:
+        """The compiled function of relation ``key`` (success-continuation convention)."""
+        return self.machine.ns[self._compiler.relation_function(key)]
+
     def compile_query(self, text: str) -> tuple[Any, list[str]]:
-        """Compiles a query (cached); returns its function and its variable names."""
+        """Compiles a query (cached).
+
+        Returns:
+            A function returning the values of the query's variables at its first solution
+            (a tuple, or None when there is none), and the variables' names.
+
+        Raises:
+            SourceError: if the query does not parse or check.
+        """
         found = self._query_cache.get(text)
         if found is None:
-            goal = parse_goal(text, "<query>")
-            names = list(dict.fromkeys(v.name for v in goal_vars(goal)))
-            symbols = self.symbols
-            errors_before = len(symbols.errors)
-            Checker(symbols).goal(goal, set())
-            new_errors = symbols.errors[errors_before:]
-            del symbols.errors[errors_before:]
-            if new_errors:
-                raise ProgramError(new_errors)
-            function = self._compiler.query(goal, [], names)
-            found = (function, names)
+            goal, names = self._parse_query(text)
+            found = (self._compiler.query(goal, [], names), names)
             self._query_cache[text] = found
         return found  # type: ignore[no-any-return]
+
+    def solutions(self, text: str) -> tuple[list[str], list[tuple[Term, ...]]]:
+        """The variables of a query and the values they take at every solution, in order.
+
+        The caller binds the machine's belief store first (see :meth:`Machine.bind`).
+
+        Raises:
+            SourceError: if the query does not parse or check.
+        """
+        key = "$all " + text
+        found = self._query_cache.get(key)
+        if found is None:
+            goal, names = self._parse_query(text)
+            template = t.ListExpr(tuple(t.Var(name, 0) for name in names), None, 0)
+            answers = t.Var("$answers", 0)
+            goal = t.Compare("=", answers, t.Comprehension(template, (), goal, 0), 0)
+            found = (self._compiler.query(goal, [], ["$answers"]), names)
+            self._query_cache[key] = found
+        function, names = found
+        (answers_list,) = function()
+        rows = [tuple(list_items(row) or ()) for row in list_items(answers_list) or []]
+        return names, rows
+
+    def _parse_query(self, text: str) -> tuple[t.Goal, list[str]]:
+        goal = parse_goal(text, "<query>")
+        names = list(dict.fromkeys(v.name for v in goal_vars(goal)))
+        checker = Checker(self.symbols, "<query>", text)
+        checker.goal(goal, set())
+        if checker.errors:
+            raise ProgramError(checker.errors)
+        return goal, names
 
 
 def ground_term(expr: t.Expr, text: str) -> Term:

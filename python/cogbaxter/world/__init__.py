@@ -1,0 +1,1 @@
+"""The simulated Baxter world (N0) and its workspace layout."""
