@@ -28,6 +28,7 @@ and removes blocks, on a script or at random.
 
 from __future__ import annotations
 
+import itertools
 import random
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -209,7 +210,7 @@ class SymbolicWorld:
             return False
         return all(
             self.support[upper] == ("block", lower)
-            for upper, lower in zip(blocks, blocks[1:], strict=False)
+            for upper, lower in itertools.pairwise(blocks)
         )
 
     def stacked_from_bottom(self, blocks: Sequence[str], table: str) -> int:
@@ -300,33 +301,14 @@ class SymbolicWorld:
         return arm
 
     def _complete(self, arm: str, action: Action) -> Outcome:
-        state = self.arms[arm]
-        table = action[-1]
-
-        def fail(reason: str) -> Outcome:
+        reason = self._precondition_failure(arm, action)
+        if reason is None and self.config.failure_rate and (
+            self.random.random() < self.config.failure_rate
+        ):
+            reason = "the gripper slipped"
+        if reason is not None:
             return Outcome(self.time, action, False, reason)
-
-        if table not in self.config.reach[arm]:
-            return fail(f"{arm} cannot reach {table}")
-        if action[0] == "pickup":
-            block = action[2]
-            if state.holding is not None:
-                return fail("the arm is already holding a block")
-            if block not in self.support or not self.clear(block):
-                return fail(f"{block} is not a clear block")
-            if self.table_of(block) != table:
-                return fail(f"{block} is not on {table}")
-        else:
-            if state.holding is None:
-                return fail("the arm holds nothing")
-            if action[0] == "put_on_block":
-                target = action[2]
-                if target not in self.support or not self.clear(target):
-                    return fail(f"{target} is not a clear block")
-                if self.table_of(target) != table:
-                    return fail(f"{target} is not on {table}")
-        if self.config.failure_rate and self.random.random() < self.config.failure_rate:
-            return fail("the gripper slipped")
+        state = self.arms[arm]
         if action[0] == "pickup":
             block = action[2]
             self.support[block] = ("arm", arm)
@@ -335,10 +317,29 @@ class SymbolicWorld:
             held = state.holding
             assert held is not None
             self.support[held] = ("block", action[2]) if action[0] == "put_on_block" else (
-                "table", table
+                "table", action[-1]
             )
             state.holding = None
         return Outcome(self.time, action, True)
+
+    def _precondition_failure(self, arm: str, action: Action) -> str | None:
+        """Why ``action`` cannot take effect now, or None if it can."""
+        holding = self.arms[arm].holding
+        table = action[-1]
+        problem = None
+        if table not in self.config.reach[arm]:
+            problem = f"{arm} cannot reach {table}"
+        elif action[0] == "pickup" and holding is not None:
+            problem = "the arm is already holding a block"
+        elif action[0] != "pickup" and holding is None:
+            problem = "the arm holds nothing"
+        elif action[0] != "put_on_table":
+            target = action[2]
+            if target not in self.support or not self.clear(target):
+                problem = f"{target} is not a clear block"
+            elif self.table_of(target) != table:
+                problem = f"{target} is not on {table}"
+        return problem
 
     # -- interference ---------------------------------------------------------------------
 
@@ -393,7 +394,7 @@ class Human:
         help_ratio: fraction of random interventions that help rather than hinder.
     """
 
-    def __init__(self, script: Iterable[Event] = (), rate: float = 0.0, until: float = 0.0,
+    def __init__(self, script: Iterable[Event] = (), *, rate: float = 0.0, until: float = 0.0,
                  seed: int = 0, goals: Sequence[tuple[Sequence[str], str]] = (),
                  help_ratio: float = 0.5) -> None:
         if rate < 0:
