@@ -392,11 +392,12 @@ class Human:
         seed: seed of the random choices.
         goals: towers (top first, with their tables) that help moves work towards.
         help_ratio: fraction of random interventions that help rather than hinder.
+        tables: the tables random interventions use (None: every table).
     """
 
     def __init__(self, script: Iterable[Event] = (), *, rate: float = 0.0, until: float = 0.0,
                  seed: int = 0, goals: Sequence[tuple[Sequence[str], str]] = (),
-                 help_ratio: float = 0.5) -> None:
+                 help_ratio: float = 0.5, tables: Sequence[str] | None = None) -> None:
         if rate < 0:
             raise ValueError(f"rate must be non-negative, got {rate}")
         self.script = sorted(script, key=lambda event: event.time)
@@ -405,6 +406,7 @@ class Human:
         self.random = random.Random(seed)
         self.goals = [(list(blocks), table) for blocks, table in goals]
         self.help_ratio = help_ratio
+        self.tables = None if tables is None else tuple(tables)
         self.log: list[Event] = []
         self._next = self.random.expovariate(rate) if rate > 0 else float("inf")
 
@@ -440,7 +442,8 @@ class Human:
         return True
 
     def _random_event(self, world: SymbolicWorld, time: float) -> Event | None:
-        movable = [b for b in world.blocks if world.clear(b)]
+        tables = self.tables or world.config.tables
+        movable = [b for b in world.blocks if world.clear(b) and world.table_of(b) in tables]
         if not movable:
             return None
         if self.goals and self.random.random() < self.help_ratio:
@@ -448,7 +451,7 @@ class Human:
             if helped is not None:
                 return helped
         block = self.random.choice(movable)
-        targets = [*world.config.tables, *[b for b in movable if b != block]]
+        targets = [*tables, *[b for b in movable if b != block]]
         return Event(time, "move", block, self.random.choice(targets))
 
     def _helpful_move(self, world: SymbolicWorld, time: float) -> Event | None:
@@ -462,6 +465,8 @@ class Human:
             if block not in world.support or not world.clear(block):
                 continue
             if onto != table and not world.clear(onto):
+                continue
+            if self.tables is not None and world.table_of(block) not in self.tables:
                 continue
             return Event(time, "move", block, onto)
         return None
