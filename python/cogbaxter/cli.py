@@ -7,7 +7,7 @@ import sys
 
 from cogbaxter import __version__
 from cogbaxter.errors import CogbaxterError
-from cogbaxter.scenarios import SCENARIOS
+from cogbaxter.scenarios import SCENARIOS, tr_command
 
 
 def _scenario_list() -> str:
@@ -37,6 +37,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", metavar="SCENARIO", help="one of: " + ", ".join(SCENARIOS))
     run.add_argument("args", nargs=argparse.REMAINDER, help="the scenario's options")
     commands.add_parser("list", help="list the scenarios")
+    tr_command.add_parser(commands)
     return parser
 
 
@@ -46,6 +47,12 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "list":
         print(_scenario_list())
         return 0
+    if args.command == "tr":
+        try:
+            return tr_command.main(args)
+        except CogbaxterError as exc:
+            print(f"cogbaxter: {exc}", file=sys.stderr)
+            return 1
     scenario = SCENARIOS.get(args.scenario)
     if scenario is None:
         print(

@@ -34,4 +34,13 @@ class Scenario:
         return main
 
 
-SCENARIOS: dict[str, Scenario] = {s.name: s for s in ()}
+SCENARIOS: dict[str, Scenario] = {
+    s.name: s
+    for s in (
+        Scenario(
+            "towers-symbolic",
+            "two arms build towers in the symbolic blocks world under a TR program",
+            "cogbaxter.scenarios.towers_symbolic:main",
+        ),
+    )
+}

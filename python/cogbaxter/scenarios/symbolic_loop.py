@@ -21,23 +21,30 @@ from cogbaxter.world.symbolic import Human, SymbolicWorld
 
 
 @dataclass(frozen=True)
-class TowerTask:
-    """A tower to build: its blocks top first (world names), the table, the arm to use.
+class LoopTask:
+    """A task to run: its name, its procedure call, and optionally the tower it builds.
 
-    ``arm`` None for single-arm programs whose ``makeTower`` takes only the blocks.
+    A task counts as done when the first rule (the goal) of its call fires with no action
+    and, for a tower, the world shows the tower complete.
+
+    Attributes:
+        name: the task's name.
+        call: the procedure call in TeleoR syntax.
+        tower: the tower's blocks (world names, top first) and table, if it builds one.
     """
 
     name: str
-    blocks: tuple[str, ...]
-    table: str
-    arm: str | None = None
+    call: str
+    tower: tuple[tuple[str, ...], str] | None = None
 
-    def call(self) -> str:
-        """The task's procedure call in TeleoR syntax."""
-        blocks = format_term(blocks_term(self.blocks))
-        if self.arm is None:
-            return f"makeTower({blocks})"
-        return f"makeTower({self.arm}, {blocks}, {self.table})"
+
+def tower_task(name: str, blocks: Sequence[str], table: str, arm: str | None = None
+               ) -> LoopTask:
+    """The task building ``blocks`` (top first) on ``table``: ``makeTower(arm, [..], table)``
+    for two-arm programs, ``makeTower([..])`` when ``arm`` is None."""
+    listed = format_term(blocks_term(blocks))
+    call = f"makeTower({listed})" if arm is None else f"makeTower({arm}, {listed}, {table})"
+    return LoopTask(name, call, (tuple(blocks), table))
 
 
 @dataclass(frozen=True)
@@ -107,11 +114,27 @@ def scheduling_violations(before: ResourceState, after: ResourceState,
     return found
 
 
-def run_towers(program: Program, world: SymbolicWorld, tasks: Sequence[TowerTask], *,
+def _record(result: TowerRun, agent: Agent, rechained: frozenset[str], now: float) -> None:
+    for name in sorted(rechained):
+        if name in agent.state.tasks:
+            result.timeline.append(TimelineEntry(
+                now, name, tuple(str(f) for f in agent.chain(name)),
+                tuple(format_term(a) for a in agent.actions[name]),
+            ))
+
+
+def _done(agent: Agent, name: str, task: LoopTask, world: SymbolicWorld) -> bool:
+    chain = agent.chain(name)
+    if agent.actions[name] or not chain or chain[0].rule != 1:
+        return False
+    return task.tower is None or world.tower_built(*task.tower)
+
+
+def run_towers(program: Program, world: SymbolicWorld, tasks: Sequence[LoopTask], *,
                human: Human | None = None, dt: float = 0.25, until: float = 600.0,
                check_scheduling: bool = False, record: bool = True,
                on_cycle: Callable[[Agent, SymbolicWorld], None] | None = None) -> TowerRun:
-    """Runs the tasks until every tower stands complete (or ``until`` seconds).
+    """Runs the tasks until every one is done (or ``until`` seconds).
 
     Raises:
         ValueError: for bad tasks or a non-positive ``dt``.
@@ -120,8 +143,8 @@ def run_towers(program: Program, world: SymbolicWorld, tasks: Sequence[TowerTask
         raise ValueError(f"dt must be positive, got {dt}")
     agent = Agent(program)
     for task in tasks:
-        agent.start_task(task.call(), task.name)
-    goals: Mapping[str, TowerTask] = {task.name: task for task in tasks}
+        agent.start_task(task.call, task.name)
+    goals: Mapping[str, LoopTask] = {task.name: task for task in tasks}
     declared = {(name, arity) for name, arity in program.symbols.relations
                 if program.declares_percept(name, arity)}
     result = TowerRun()
@@ -140,18 +163,12 @@ def run_towers(program: Program, world: SymbolicWorld, tasks: Sequence[TowerTask
                 f"t={world.time:g}: {problem}"
                 for problem in scheduling_violations(before, agent.resources, agent.overlap)
             )
-        for error in reaction.errors:
-            result.errors.append(str(error))
+        result.errors.extend(str(error) for error in reaction.errors)
         if record:
-            for name in sorted(reaction.changed):
-                if name in agent.state.tasks:
-                    result.timeline.append(TimelineEntry(
-                        world.time, name, tuple(str(f) for f in agent.chain(name)),
-                        tuple(format_term(a) for a in reaction.actions[name]),
-                    ))
+            _record(result, agent, reaction.rechained, world.time)
         for name, task in goals.items():
-            if name not in result.done and name in agent.state.tasks and (
-                not reaction.actions[name] and world.tower_built(task.blocks, task.table)
+            if name not in result.done and name in agent.state.tasks and _done(
+                agent, name, task, world
             ):
                 result.done[name] = world.time
         if on_cycle is not None:

@@ -127,6 +127,7 @@ class Reaction:
         time: the reaction's time.
         actions: every running task's current robotic actions.
         changed: tasks whose action set changed (the robot is told their new sets).
+        rechained: tasks whose call chain changed (a rule fired or refired).
         started: actions in the union of all tasks' actions that were not in it before.
         stopped: actions that left the union.
         errors: tasks that ended with an error in this reaction.
@@ -136,6 +137,7 @@ class Reaction:
     time: float
     actions: Mapping[str, tuple[Term, ...]]
     changed: frozenset[str]
+    rechained: frozenset[str]
     started: frozenset[Term]
     stopped: frozenset[Term]
     errors: tuple[TaskError, ...]
@@ -161,11 +163,13 @@ class TaskState:
     deps: frozenset[Any] = frozenset()
     seen_epochs: tuple[int, int] = (-1, -1)
     stale: bool = True
+    version: int = 0
 
     def copy(self) -> TaskState:
         """A copy (frames and terms are immutable and shared)."""
         return TaskState(self.name, self.call, self.started, self.stack, self.statuses,
-                         self.actions, self.timeout, self.deps, self.seen_epochs, self.stale)
+                         self.actions, self.timeout, self.deps, self.seen_epochs, self.stale,
+                         self.version)
 
 
 @dataclass
@@ -396,6 +400,7 @@ class Agent:
         if sys.getrecursionlimit() < _RECURSION_LIMIT:
             sys.setrecursionlimit(_RECURSION_LIMIT)
         errors_before = len(state.errors)
+        versions = {name: task.version for name, task in state.tasks.items()}
         trigger = self._admit_and_kill(now)
         if state.beliefs_changed:
             trigger = "beliefs"
@@ -414,7 +419,9 @@ class Agent:
                 trigger = "beliefs"
             else:
                 trigger = None
-        return self._report(now, tuple(state.errors[errors_before:]), rounds)
+        rechained = frozenset(name for name, task in state.tasks.items()
+                              if versions.get(name) != task.version)
+        return self._report(now, tuple(state.errors[errors_before:]), rounds, rechained)
 
     def _admit_and_kill(self, now: float) -> str | None:
         state = self.state
@@ -536,20 +543,23 @@ class Agent:
             task.stale = False
         task.seen_epochs = (state.task_epoch, state.queue.epoch)
         if change is not None:
-            self._apply_change(task, change)
+            self._apply_change(task, change, keep_above=retry)
+            task.version += 1
             cascade[0] = True
         elif not retry:
             task.statuses = tuple("waiting" if isinstance(f, WaitFrame) else "continued"
                                   for f in task.stack)
         task.timeout = next_deadline(task.stack, now)
 
-    def _apply_change(self, task: TaskState, change: Change) -> None:
+    def _apply_change(self, task: TaskState, change: Change, keep_above: bool) -> None:
+        """Installs a new chain; ``keep_above`` keeps the statuses of the levels above the
+        change (a resource retry in the same round as the evaluation that set them)."""
         statuses = []
         for level, frame in enumerate(change.stack):
             if isinstance(frame, WaitFrame):
                 statuses.append("waiting")
             elif level < change.level:
-                statuses.append("continued")
+                statuses.append(task.statuses[level] if keep_above else "continued")
             elif level == change.level and change.refired:
                 statuses.append("refired")
             else:
@@ -636,7 +646,8 @@ class Agent:
             beliefs.refresh()
             self._note_changes(changes)
 
-    def _report(self, now: float, errors: tuple[TaskError, ...], rounds: int) -> Reaction:
+    def _report(self, now: float, errors: tuple[TaskError, ...], rounds: int,
+                rechained: frozenset[str]) -> Reaction:
         state = self.state
         before = frozenset(a for actions in state.told.values() for a in actions)
         actions = {name: task.actions for name, task in state.tasks.items()}
@@ -644,8 +655,8 @@ class Agent:
         changed |= {name for name in state.told if name not in actions}
         state.told = dict(actions)
         after = frozenset(a for acts in actions.values() for a in acts)
-        return Reaction(now, actions, frozenset(changed), after - before, before - after,
-                        errors, rounds)
+        return Reaction(now, actions, frozenset(changed), rechained, after - before,
+                        before - after, errors, rounds)
 
     # -- reading --------------------------------------------------------------------------
 

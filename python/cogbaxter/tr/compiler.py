@@ -808,6 +808,8 @@ class Compiler:
         """Rewrites =? list splits into append calls; flattens conjunctions."""
         if isinstance(goal, t.Conj | t.Exists):
             return [g for inner in flatten(goal) for g in self._expand(inner)]
+        if isinstance(goal, t.Compare) and goal.op == "in":
+            return [t.Call("in", (goal.left, goal.right), goal.pos)]
         if not isinstance(goal, t.ListSplit):
             return [goal]
         parts = goal.parts

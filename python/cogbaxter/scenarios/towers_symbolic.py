@@ -1,0 +1,136 @@
+"""``cogbaxter run towers-symbolic``: two arms build several towers in the symbolic world.
+
+The TR program (``two_arm_towers.qlg`` unless ``--program`` says otherwise) runs one task
+per tower; the blocks start scattered over the three tables, and a human moves blocks
+around for a while, sometimes helping, sometimes hindering. The scenario prints each task's
+rule-firing timeline (every change of its call chain, with the actions it sends) and a
+summary.
+"""
+
+from __future__ import annotations
+
+import argparse
+import random
+from collections.abc import Sequence
+from pathlib import Path
+
+from cogbaxter.scenarios.symbolic_loop import LoopTask, TowerRun, run_towers, tower_task
+from cogbaxter.tr.program import load_file
+from cogbaxter.world.symbolic import HOME, TABLES, Human, SymbolicWorld, WorldConfig
+
+PROGRAMS = Path(__file__).resolve().parent.parent / "tr" / "programs"
+DEFAULT_PROGRAM = PROGRAMS / "two_arm_towers.qlg"
+
+
+def parse_tower(text: str, index: int) -> LoopTask:
+    """``right:LAB`` -> the tower L, A, B (top first) on the right arm's table.
+
+    Raises:
+        ValueError: for an unknown arm or bad block letters.
+    """
+    arm, _, letters = text.partition(":")
+    if arm not in HOME:
+        raise ValueError(f"tower {text!r}: the arm must be one of {', '.join(HOME)}")
+    if not letters.isalpha() or not letters.isupper() or len(set(letters)) != len(letters):
+        raise ValueError(f"tower {text!r}: give distinct capital letters, top block first")
+    return tower_task(f"t{index}", letters, HOME[arm], arm)
+
+
+def scattered_layout(blocks: Sequence[str], rng: random.Random) -> dict[str, list[list[str]]]:
+    """The blocks in random piles of up to three over the three tables."""
+    order = list(blocks)
+    rng.shuffle(order)
+    piles: dict[str, list[list[str]]] = {table: [] for table in TABLES}
+    for block in order:
+        table = rng.choice(TABLES)
+        if piles[table] and len(piles[table][-1]) < 3 and rng.random() < 0.5:
+            piles[table][-1].append(block)
+        else:
+            piles[table].append([block])
+    return {table: table_piles for table, table_piles in piles.items() if table_piles}
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="cogbaxter run towers-symbolic",
+        description="Two arms and a TR program build towers in the symbolic blocks world "
+                    "while a human helps and hinders.",
+    )
+    parser.add_argument("--tower", action="append", metavar="ARM:LETTERS",
+                        help="a tower to build, top block first (repeatable; default "
+                             "right:LAB and left:COT)")
+    parser.add_argument("--extra", default="XY", metavar="LETTERS",
+                        help="blocks that belong to no tower (default XY)")
+    parser.add_argument("--seed", type=int, default=1, help="layout and human seed")
+    parser.add_argument("--rate", type=float, default=0.15,
+                        help="human interventions per second (default 0.15)")
+    parser.add_argument("--interfere-until", type=float, default=30.0, metavar="SECONDS",
+                        help="the human stops after this time (default 30)")
+    parser.add_argument("--failure-rate", type=float, default=0.05,
+                        help="chance that an arm action fails (default 0.05)")
+    parser.add_argument("--dt", type=float, default=0.25, help="cycle period, seconds")
+    parser.add_argument("--until", type=float, default=600.0, help="give up after (s)")
+    parser.add_argument("--program", type=Path, default=DEFAULT_PROGRAM,
+                        help="TR program with makeTower(arm, blocks, table)")
+    parser.add_argument("--quiet", action="store_true", help="print the summary only")
+    return parser
+
+
+def main(argv: list[str]) -> int:
+    """Runs the scenario; returns 0 when every tower was built."""
+    args = _parser().parse_args(argv)
+    try:
+        tasks = [parse_tower(text, i) for i, text in
+                 enumerate(args.tower or ["right:LAB", "left:COT"], start=1)]
+        blocks = [b for task in tasks if task.tower for b in task.tower[0]] + list(args.extra)
+        if len(set(blocks)) != len(blocks) or not "".join(blocks).isalpha():
+            raise ValueError("towers and --extra must use distinct capital letters")
+        config = WorldConfig(failure_rate=args.failure_rate)
+    except ValueError as exc:
+        print(f"towers-symbolic: {exc}")
+        return 2
+    program = load_file(args.program)
+    rng = random.Random(args.seed)
+    world = SymbolicWorld(scattered_layout(blocks, rng), config, seed=args.seed)
+    human = Human(rate=args.rate, until=args.interfere_until, seed=args.seed,
+                  goals=[task.tower for task in tasks if task.tower])
+    initial = {table: [" ".join(pile) for pile in piles]
+               for table, piles in scattered_layout(blocks, random.Random(args.seed)).items()}
+    run = run_towers(program, world, tasks, human=human, dt=args.dt, until=args.until,
+                     check_scheduling=True)
+    if not args.quiet:
+        print(f"program {args.program.name}; piles bottom-up: "
+              + "; ".join(f"{table}: {', '.join(piles)}" for table, piles in initial.items()))
+        _print_timeline(run, tasks, human)
+    _print_summary(run, tasks, human)
+    return 0 if len(run.done) == len(tasks) and not run.errors and not run.violations else 1
+
+
+def _print_timeline(run: TowerRun, tasks: Sequence[LoopTask], human: Human) -> None:
+    for task in tasks:
+        print(f"\n{task.name}: {task.call}")
+        for entry in run.timeline:
+            if entry.task == task.name:
+                actions = ", ".join(entry.actions) or "()"
+                print(f"  {entry.time:7.2f}  {' > '.join(entry.chain)}")
+                print(f"  {'':7}    actions: {actions}")
+    if human.log:
+        print("\nhuman:")
+        for event in human.log:
+            onto = f" onto {event.onto}" if event.onto else ""
+            print(f"  {event.time:7.2f}  {event.kind} {event.block}{onto}")
+
+
+def _print_summary(run: TowerRun, tasks: Sequence[LoopTask], human: Human) -> None:
+    print("\nsummary")
+    for task in tasks:
+        when = run.done.get(task.name)
+        status = f"built at {when:.2f} s" if when is not None else "NOT built"
+        blocks, table = task.tower or ((), "")
+        print(f"  {task.name} {''.join(blocks):>8} on {table:<12} {status}")
+    rate = run.cycles / run.wall if run.wall > 0 else float("inf")
+    print(f"  {run.cycles} TR cycles over {run.time:.2f} simulated s, {run.wall:.3f} s wall "
+          f"({rate:.0f} cycles/s); {len(human.log)} human interventions; "
+          f"{run.clashes} arm clashes over the shared table")
+    for problem in run.errors + run.violations:
+        print(f"  problem: {problem}")
