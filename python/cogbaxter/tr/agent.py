@@ -23,7 +23,6 @@ Time comes from the caller: pass ``now`` to :meth:`Agent.react`, or give the age
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -43,13 +42,12 @@ from cogbaxter.tr.evaluator import (
 )
 from cogbaxter.tr.procedures import ProcedureCode
 from cogbaxter.tr.program import Program
-from cogbaxter.tr.runtime import EvalError, stop_continuation
+from cogbaxter.tr.runtime import EvalError, ensure_recursion_limit, stop_continuation
 from cogbaxter.tr.scheduler import ALL_RESOURCES, ResourceQueue, default_overlap
 from cogbaxter.tr.symbols import OVERLAP_HOOK
 from cogbaxter.tr.terms import NIL, Term, format_term, make_list, resolve
 
 _MAX_ROUNDS = 100
-_RECURSION_LIMIT = 50_000
 _MASKS = {n: [[(mask >> i) & 1 for i in range(n)] for mask in range(1 << n)] for n in range(5)}
 
 
@@ -230,12 +228,16 @@ class Agent:
         clock: a zero-argument callable giving the time in seconds; used by
             :meth:`react` when no time is passed.
         state: a state to continue from (for example a copy of another agent's).
+        incremental: skip tasks that read nothing that changed (the default); with False
+            every task is re-evaluated whenever the beliefs change, as the reference
+            implementation does. Both give the same actions.
     """
 
     def __init__(self, program: Program, clock: Callable[[], float] | None = None,
-                 state: AgentState | None = None) -> None:
+                 state: AgentState | None = None, incremental: bool = True) -> None:
         self.program = program
         self.clock = clock
+        self.incremental = incremental
         self.state = state if state is not None else AgentState(program.new_beliefs())
         self._percept_ids = frozenset(
             number for key, number in program.machine.relation_ids.items()
@@ -397,8 +399,7 @@ class Agent:
         if state.time is not None and now < state.time:
             raise ValueError(f"time went backwards: {now} after {state.time}")
         state.time = now
-        if sys.getrecursionlimit() < _RECURSION_LIMIT:
-            sys.setrecursionlimit(_RECURSION_LIMIT)
+        ensure_recursion_limit()
         errors_before = len(state.errors)
         versions = {name: task.version for name, task in state.tasks.items()}
         trigger = self._admit_and_kill(now)
@@ -488,7 +489,7 @@ class Agent:
             return True
         if not cascade:
             return False
-        if task.stale or not task.stack:
+        if task.stale or not task.stack or not self.incremental:
             return True
         deps = task.deps
         if ("$time",) in deps:
@@ -721,6 +722,7 @@ class Agent:
         Raises:
             SourceError: if the query does not parse or check.
         """
+        ensure_recursion_limit()
         machine = self.program.machine
         machine.bind(self.state.beliefs.relations, set().add,
                      lambda: self.state.time or 0.0, _SchedulerView(self, []))

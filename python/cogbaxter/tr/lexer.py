@@ -9,6 +9,7 @@ not).
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from dataclasses import dataclass
 from enum import Enum
@@ -42,6 +43,7 @@ class Token:
         column: 1-based column.
         spaced: whitespace or a comment precedes it.
         quoted: an atom written in single quotes (never a reserved word).
+        end: offset just past its last character.
     """
 
     kind: Kind
@@ -52,6 +54,7 @@ class Token:
     column: int
     spaced: bool
     quoted: bool = False
+    end: int = 0
 
     def describe(self) -> str:
         """How error messages name this token."""
@@ -140,12 +143,16 @@ def _radix_value(lexeme: str) -> int:
     return int(digits, base)
 
 
-def tokenize(text: str, source: str = "<string>") -> list[Token]:
+def tokenize(text: str, source: str = "<string>",
+             errors: list[SourceError] | None = None) -> list[Token]:
     """Splits ``text`` into tokens, ending with one END token.
+
+    With an ``errors`` list, bad characters are reported there and skipped so that the rest
+    of the text is still tokenized; without one the first is raised.
 
     Raises:
         SourceError: on a character that starts no token, an unterminated string or quoted
-            atom, or a malformed number.
+            atom, or a malformed number (when ``errors`` is None).
     """
     tokens: list[Token] = []
     position = 0
@@ -159,11 +166,19 @@ def tokenize(text: str, source: str = "<string>") -> list[Token]:
         if found is None:
             char = text[position]
             if char in "'\"":
-                raise SourceError.at(
+                problem = SourceError.at(
                     f"unterminated {'quoted atom' if char == chr(39) else 'string'}",
                     source, text, position,
                 )
-            raise SourceError.at(f"unexpected character {char!r}", source, text, position)
+            else:
+                problem = SourceError.at(f"unexpected character {char!r}", source, text,
+                                         position)
+            if errors is None:
+                raise problem
+            errors.append(problem)
+            position += 1
+            spaced = True
+            continue
         group = found.lastgroup
         lexeme = found.group()
         column = position - line_start + 1
@@ -203,12 +218,12 @@ def tokenize(text: str, source: str = "<string>") -> list[Token]:
                 token = Token(Kind.STRING, value_text, None, position, line, column, spaced)
             else:
                 token = Token(Kind.PUNCT, lexeme, None, position, line, column, spaced)
-            tokens.append(token)
+            tokens.append(dataclasses.replace(token, end=found.end()))
             spaced = False
             if group == "string" and "\n" in lexeme:
                 line += lexeme.count("\n")
                 line_start = position + lexeme.rfind("\n") + 1
         position = found.end()
     column = position - line_start + 1
-    tokens.append(Token(Kind.END, "", None, length, line, column, True))
+    tokens.append(Token(Kind.END, "", None, length, line, column, True, end=length))
     return tokens

@@ -75,12 +75,12 @@ class Parser:
     def __init__(self, text: str, source: str) -> None:
         self.text = text
         self.source = source
-        self.tokens = tokenize(text, source)
+        self.errors: list[SourceError] = []
+        self.tokens = tokenize(text, source, self.errors)
         self.index = 0
         self.stop = 0
         self.end_token = self.tokens[-1]
         self.no_concat = 0
-        self.errors: list[SourceError] = []
         self.unsupported: list[t.Unsupported] = []
 
     # -- token access ---------------------------------------------------------------------
@@ -159,9 +159,9 @@ class Parser:
         for begin, end in itertools.pairwise(bounds):
             self.index = begin
             self.stop = end
-            following = self.tokens[end]
-            self.end_token = Token(Kind.END, "", None, following.offset, following.line,
-                                   following.column, True)
+            last = self.tokens[end - 1]
+            self.end_token = Token(Kind.END, "", None, last.end, last.line,
+                                   last.column + last.end - last.offset, True, end=last.end)
             first = self.tokens[begin]
             if first.column != 1:
                 self.errors.append(
@@ -657,7 +657,8 @@ class Parser:
                 inner = self.exists_conditions()
                 self.expect(")")
                 follower = self.peek()
-                if not (follower.kind is Kind.PUNCT and (
+                concat = self.no_concat and follower.text in ("<>", "++")
+                if concat or not (follower.kind is Kind.PUNCT and (
                     follower.text in _COMPARISONS or follower.text in _INFIX
                     or follower.text == "=?"
                 )) and not (follower.kind is Kind.ATOM and follower.text in (
@@ -874,6 +875,8 @@ def parse(text: str, source: str = "<string>") -> tuple[t.ProgramTree, list[Sour
 
 def _parse_fragment(text: str, source: str, rule: Callable[[Parser], _R]) -> _R:
     parser = Parser(text, source)
+    if parser.errors:
+        raise parser.errors[0]
     parser.index = 0
     parser.stop = len(parser.tokens) - 1
     parser.end_token = parser.tokens[-1]

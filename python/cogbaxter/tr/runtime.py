@@ -8,6 +8,7 @@ nearest choice point. The helpers here follow the same conventions.
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable
 
 from cogbaxter.errors import CogbaxterError
@@ -22,6 +23,18 @@ from cogbaxter.tr.terms import (
     make_list,
     resolve,
 )
+
+RECURSION_LIMIT = 50_000
+"""Compiled relations nest a Python call per pending goal, so deep recursion needs a higher
+limit than CPython's default; since CPython 3.11 pure-Python calls do not consume the C stack,
+so a high limit is safe."""
+
+
+def ensure_recursion_limit() -> None:
+    """Raises Python's recursion limit to :data:`RECURSION_LIMIT` if it is lower."""
+    if sys.getrecursionlimit() < RECURSION_LIMIT:
+        sys.setrecursionlimit(RECURSION_LIMIT)
+
 
 STOP = ("$stop",)
 """What a barrier's continuation returns to stop the search at its first solution."""
