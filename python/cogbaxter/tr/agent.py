@@ -508,6 +508,9 @@ class Agent:
         state = self.state
         task = state.tasks[name]
         if not retry and not self._due(task, now, cascade[0]):
+            if cascade[0]:
+                # Re-evaluating it would continue every level (nothing it read changed).
+                task.statuses = _continued(task.stack)
             return
         deps: set[Any] = set()
         program = self.program
@@ -548,8 +551,7 @@ class Agent:
             task.version += 1
             cascade[0] = True
         elif not retry:
-            task.statuses = tuple("waiting" if isinstance(f, WaitFrame) else "continued"
-                                  for f in task.stack)
+            task.statuses = _continued(task.stack)
         task.timeout = next_deadline(task.stack, now)
 
     def _apply_change(self, task: TaskState, change: Change, keep_above: bool) -> None:
@@ -728,6 +730,10 @@ class Agent:
                      lambda: self.state.time or 0.0, _SchedulerView(self, []))
         names, rows = self.program.solutions(text)
         return [dict(zip(names, row, strict=True)) for row in rows]
+
+
+def _continued(stack: tuple[Frame, ...]) -> tuple[str, ...]:
+    return tuple("waiting" if isinstance(frame, WaitFrame) else "continued" for frame in stack)
 
 
 def _affected(deps: frozenset[Any], changes: list[tuple[int, Fact]]) -> bool:
