@@ -656,14 +656,7 @@ class Parser:
                 self.advance()
                 inner = self.exists_conditions()
                 self.expect(")")
-                follower = self.peek()
-                concat = self.no_concat and follower.text in ("<>", "++")
-                if concat or not (follower.kind is Kind.PUNCT and (
-                    follower.text in _COMPARISONS or follower.text in _INFIX
-                    or follower.text == "=?"
-                )) and not (follower.kind is Kind.ATOM and follower.text in (
-                    _COMPARISONS | _WORD_OPERATORS
-                )):
+                if not self._continues_a_term(self.peek()):
                     return inner
             except _AbandonItemError:
                 pass
@@ -696,6 +689,15 @@ class Parser:
             self.fail(f"a condition (write {left.name}() to call a zero-argument relation)",
                       token)
         self.fail("a condition", token)
+
+    def _continues_a_term(self, token: Token) -> bool:
+        """Whether ``token`` after ``( ... )`` makes the bracket part of a term, as in
+        ``(X + 1) > 2``, rather than a bracketed condition."""
+        if self.no_concat and token.text in ("<>", "++"):
+            return False
+        if token.kind is Kind.PUNCT:
+            return token.text in _COMPARISONS or token.text in _INFIX or token.text == "=?"
+        return token.kind is Kind.ATOM and token.text in (_COMPARISONS | _WORD_OPERATORS)
 
     def list_split(self, subject: t.Expr, operator: Token) -> t.ListSplit:
         parts = [self.split_part()]

@@ -50,7 +50,7 @@ def test_a_correct_program_has_no_errors():
 
 
 def test_syntax_errors_are_load_errors():
-    error, text = single_error("""\
+    error, _ = single_error("""\
         rel clear(block)
         clear(B) <= not on(_, B) &
         """)
@@ -133,7 +133,7 @@ def test_an_argument_that_must_be_bound_is_not():
 
 
 def test_a_constant_outside_its_declared_type():
-    errors, text = errors_of("""\
+    errors, _ = errors_of("""\
         tel go()
         go() {
             on_table(e, left_table) ~> ()

@@ -88,14 +88,14 @@ def test_two_arms_cooperate_across_the_shared_table(programs):
     assert "pickup(left, a, shared_table)" in sent
 
 
-@pytest.mark.parametrize(("name", "count", "tables", "towers", "arms"), [
-    ("nilsson_tower", 200, ("left_table",), (1, 1), ()),
-    ("one_arm_towers", 200, ("left_table",), (1, 3), ()),
-    ("two_arm_towers", 500, TABLES, (1, 4), ("left", "right")),
+@pytest.mark.parametrize(("name", "count", "setting"), [
+    ("nilsson_tower", 200, {"tables": ("left_table",), "towers": (1, 1), "arms": ()}),
+    ("one_arm_towers", 200, {"tables": ("left_table",), "towers": (1, 3), "arms": ()}),
+    ("two_arm_towers", 500, {"tables": TABLES, "towers": (1, 4), "arms": ("left", "right")}),
 ])
 def test_every_task_reaches_its_goal_from_random_starts_with_interference(
-        programs, name, count, tables, towers, arms):
-    check_runs(programs[name], range(count), tables=tables, towers=towers, arms=arms)
+        programs, name, count, setting):
+    check_runs(programs[name], range(count), **setting)
 
 
 def test_incremental_and_full_re_evaluation_act_alike(programs):
