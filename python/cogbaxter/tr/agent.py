@@ -45,7 +45,7 @@ from cogbaxter.tr.program import Program
 from cogbaxter.tr.runtime import EvalError, ensure_recursion_limit, stop_continuation
 from cogbaxter.tr.scheduler import ALL_RESOURCES, ResourceQueue, default_overlap
 from cogbaxter.tr.symbols import OVERLAP_HOOK
-from cogbaxter.tr.terms import NIL, Term, format_term, make_list, resolve
+from cogbaxter.tr.terms import NIL, Term, atom, format_term, intern_term, make_list, resolve
 
 _MAX_ROUNDS = 100
 _MASKS = {n: [[(mask >> i) & 1 for i in range(n)] for mask in range(1 << n)] for n in range(5)}
@@ -261,7 +261,7 @@ class Agent:
                 the declared types, or the name is taken.
         """
         program = self.program
-        term = program.term(call) if isinstance(call, str) else resolve(call)
+        term = program.term(call) if isinstance(call, str) else intern_term(resolve(call))
         if type(term) is not tuple or term[0] in ("[|]", "$tuple"):
             raise ValueError(f"a task is a procedure call, not {format_term(term)}")
         key = (term[0], len(term) - 1)
@@ -285,6 +285,7 @@ class Agent:
                     break
         elif name in taken:
             raise ValueError(f"task name {name!r} is in use")
+        name = atom(name)  # task names are atoms to task/2 and resources/2
         state.starts.append((name, term))
         return name
 

@@ -29,6 +29,7 @@ knows which belief changes can affect a task.
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -77,11 +78,32 @@ class CompileError(Exception):
 # Code buffer and variable environments
 
 
+# Names rebound for every evaluation (Machine.bind) stay globals; these never change.
+_FIXED_NAMES = re.compile(
+    r"\b(K\d+|TYPE\d+|SF_\w+|OP_\w+|BF_\w+|TR|TP|unify|CONS|NIL|TUPLE|STOP|STOPK|resolve|"
+    r"deref|IS_GROUND|identical|NUM|ORDER|make_list|list_of|nomatch|EvalError|EMPTY|GENERIC|"
+    r"type|len)\b"
+)
+
+
 class _Code:
     def __init__(self) -> None:
         self.lines: list[str] = []
         self.depth = 0
         self.counter = 0
+
+    def bind_fast_locals(self, def_line: int) -> None:
+        """Turns the constants and helpers the function starting at ``def_line`` uses into
+        default arguments, which CPython reads as fast locals instead of dict lookups."""
+        used = sorted({match.group(1) for line in self.lines[def_line + 1:]
+                       for match in _FIXED_NAMES.finditer(line)})
+        if not used:
+            return
+        header = self.lines[def_line]
+        assert header.endswith("):")
+        separator = "" if header.endswith("():") else ", "
+        defaults = ", ".join(f"{name}={name}" for name in used)
+        self.lines[def_line] = f"{header[:-2]}{separator}{defaults}):"
 
     def emit(self, line: str) -> None:
         self.lines.append("    " * self.depth + line)
@@ -477,6 +499,7 @@ class Compiler:
         types = info.types if info is not None else ()
         compound = [(_may_be_compound(types[i]) if i < len(types) else True)
                     for i in range(arity)]
+        start = len(code.lines)
         code.emit(f"def {name}({', '.join([*args, 'k'])}):")
         with code.indent():
             source = f"BSP[{self.machine.relation_ids[key]}]" if dynamic else f"SF_{name}"
@@ -485,6 +508,7 @@ class Compiler:
                 if dynamic:
                     code.emit(f"DA(({self.machine.relation_ids[key]},))")
                 code.emit("return k() if () in rf.keys else None")
+                code.bind_fast_locals(start)
                 code.emit("")
                 return
             for arg in args:
@@ -535,6 +559,7 @@ class Compiler:
                 code.emit("if r is not None: return r")
                 code.undo("m")
             code.emit("return None")
+        code.bind_fast_locals(start)
         code.emit("")
 
     # -- relations ------------------------------------------------------------------------
@@ -546,6 +571,7 @@ class Compiler:
         params = [f"a{i}" for i in range(arity)]
         self.current_key = key
         self.tco_allowed = any(self._tco_candidate(rule, key) for rule in rules)
+        start = len(code.lines)
         code.emit(f"def {name}({', '.join([*params, 'k'])}):")
         with code.indent():
             if self.tco_allowed:
@@ -554,6 +580,7 @@ class Compiler:
                     self._dispatch(rules, params, self._clause)
             else:
                 self._dispatch(rules, params, self._clause)
+        code.bind_fast_locals(start)
         code.emit("")
         self.current_key = None
         self.tco_allowed = False
@@ -597,10 +624,11 @@ class Compiler:
             code.emit("elif type(a0) is tuple:")
             with code.indent():
                 code.emit("_f = a0[0]")
-                code.emit("_n = len(a0)")
+                if any(name is not CONS for name, _ in functors):
+                    code.emit("_n = len(a0)")
                 for index, (functor_name, arity) in enumerate(functors):
                     keyword = "if" if index == 0 else "elif"
-                    code.emit(f"{keyword} _f == {self.const(functor_name)} and _n == {arity + 1}:")
+                    code.emit(f"{keyword} {self._functor_test('_f', '_n', functor_name, arity)}:")
                     with code.indent():
                         chosen = [rule for rule, k in zip(rules, keys, strict=True)
                                   if k is None or k == ("f", functor_name, arity)]
@@ -620,7 +648,7 @@ class Compiler:
                     with code.indent():
                         chosen = [rule for rule, k in zip(rules, keys, strict=True)
                                   if k is None or k == ("c", kind, value)]
-                        chain(chosen, None)
+                        chain(chosen, ("$constant", 0))
                 code.emit("else:")
                 with code.indent():
                     chain(generic, None)
@@ -670,16 +698,37 @@ class Compiler:
 
     def _match_known(self, source: str, pattern: t.Expr, env: _Env, fail: str,
                      build: bool) -> None:
+        """Matches the first argument, whose functor (or constant) the dispatch checked."""
+        if isinstance(pattern, t.Atom | t.Num | t.Str):
+            return
         if isinstance(pattern, t.ListExpr):
             pattern = _list_as_cons(pattern)
         if isinstance(pattern, t.Compound | t.TupleExpr):
             args = pattern.args if isinstance(pattern, t.Compound) else pattern.items
             for index, sub in enumerate(args, start=1):
-                sub_name = self.code.fresh("_a")
-                self.code.emit(f"{sub_name} = {source}[{index}]")
-                self.match(sub_name, sub, env, fail, build)
+                self._match_element(f"{source}[{index}]", sub, env, fail, build)
         else:
             self.match(source, pattern, env, fail, build)
+
+    def _functor_test(self, head: str, length: str, name: str, arity: int) -> str:
+        """A test that a compound term has functor name/arity. Atoms are interned (see
+        :func:`~cogbaxter.tr.terms.intern_term`), so the name is compared by identity; a list
+        cell needs no arity check."""
+        if name is CONS:
+            return f"{head} is CONS"
+        return f"{head} is {self.const(atom(name))} and {length} == {arity + 1}"
+
+    def _match_element(self, element: str, pattern: t.Expr, env: _Env, fail: str,
+                       build: bool) -> None:
+        """Matches ``element`` (an expression such as ``s[1]``) against ``pattern``."""
+        if isinstance(pattern, t.Var) and (pattern.anonymous or not env.seen(pattern.name)):
+            if not pattern.anonymous:
+                self.code.emit(f"{env.py(pattern.name)} = {element}")
+                env.mark(pattern.name)
+            return
+        name = self.code.fresh("_a")
+        self.code.emit(f"{name} = {element}")
+        self.match(name, pattern, env, fail, build)
 
     def _commit(self, goals: list[t.Goal], env: _Env, fail: str) -> None:
         if all(self._inline(goal) for goal in goals):
@@ -721,12 +770,14 @@ class Compiler:
         code = self.code
         name = self.function_name(key)
         params = [f"a{i}" for i in range(key[1])]
+        start = len(code.lines)
         code.emit(f"def {name}({', '.join(params)}):")
         with code.indent():
             code.emit("_fm = len(TR)")
             args = f"({', '.join(params)},)" if params else "()"
             self._dispatch(rules, params, self._function_clause,
                            exhausted=f"raise nomatch({self.const(key[0])}, {args})")
+        code.bind_fast_locals(start)
         code.emit("")
 
     def _function_clause(self, rule: t.FunRule, ctx: _Ctx,
@@ -964,7 +1015,6 @@ class Compiler:
             else:
                 head = TUPLE
                 args = pattern.items
-            functor_const = self.const(atom(head))
             before = set(env.assigned)
             if build:
                 code.emit(f"if type({target}) is list:")
@@ -974,17 +1024,15 @@ class Compiler:
                     code.emit(f"TP({target})")
                 after_build = env.assigned
                 env.assigned = set(before)
-                code.emit(f"elif type({target}) is tuple and {target}[0] == {functor_const} "
-                          f"and len({target}) == {len(args) + 1}:")
+                test = self._functor_test(f"{target}[0]", f"len({target})", atom(head), len(args))
+                code.emit(f"elif type({target}) is tuple and {test}:")
             else:
-                code.emit(f"if type({target}) is tuple and {target}[0] == {functor_const} "
-                          f"and len({target}) == {len(args) + 1}:")
+                test = self._functor_test(f"{target}[0]", f"len({target})", atom(head), len(args))
+                code.emit(f"if type({target}) is tuple and {test}:")
                 after_build = set()
             with code.indent():
                 for index, sub in enumerate(args, start=1):
-                    sub_name = code.fresh("_a")
-                    code.emit(f"{sub_name} = {target}[{index}]")
-                    self.match(sub_name, sub, env, fail, build)
+                    self._match_element(f"{target}[{index}]", sub, env, fail, build)
             code.emit("else:")
             with code.indent():
                 code.emit(fail)

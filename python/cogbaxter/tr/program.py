@@ -22,7 +22,16 @@ from cogbaxter.tr.parser import parse, parse_expr, parse_goal
 from cogbaxter.tr.procedures import ProcedureCode, compile_procedures
 from cogbaxter.tr.runtime import EvalError
 from cogbaxter.tr.symbols import PRELUDE, Key, Symbols, build_symbols
-from cogbaxter.tr.terms import NIL, QString, Term, atom, format_term, list_items, make_list
+from cogbaxter.tr.terms import (
+    NIL,
+    QString,
+    Term,
+    atom,
+    format_term,
+    intern_term,
+    list_items,
+    make_list,
+)
 
 
 class ProgramError(SourceError):
@@ -162,6 +171,9 @@ class Program:
     def term(self, text: str) -> Term:
         """Parses a ground term written in TeleoR syntax, e.g. ``on(a, b)``.
 
+        Atoms are written as in TeleoR (``a``, ``'A'``); facts may also be given as terms
+        (``("on", "a", "b")``) wherever the API takes them.
+
         Raises:
             SourceError: on a syntax error, a variable, or a function call.
         """
@@ -169,13 +181,14 @@ class Program:
         return ground_term(expr, text)
 
     def fact(self, value: Term | str) -> tuple[int, tuple[Term, ...]]:
-        """``(relation number, arguments)`` of a ground percept or dyn fact.
+        """``(relation number, arguments)`` of a ground percept or dyn fact, given as text
+        (``"on(a, b)"``) or as a term (``("on", "a", "b")``).
 
         Raises:
             ValueError: if the relation is not a declared percept or dyn relation, the fact is
                 not ground, or an argument is outside its declared type.
         """
-        term = self.term(value) if isinstance(value, str) else value
+        term = self.term(value) if isinstance(value, str) else intern_term(value)
         if type(term) is str and term is not NIL:
             key: Key = (term, 0)
             args: tuple[Term, ...] = ()

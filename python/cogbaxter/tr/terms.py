@@ -61,6 +61,25 @@ def atom(name: str) -> str:
     return sys.intern(name)
 
 
+def intern_term(term: Term) -> Term:
+    """A ground term given from Python, checked and with every atom interned.
+
+    Compiled code compares functors and atoms by identity, so every term that enters the
+    engine from outside (percepts, task calls) goes through here or through the parser.
+
+    Raises:
+        ValueError: for anything that is not a ground term (booleans, Python lists, None).
+    """
+    kind = type(term)
+    if kind is str:
+        return sys.intern(term)
+    if kind is int or kind is float or kind is QString:
+        return term
+    if kind is tuple and term and type(term[0]) is str:
+        return (sys.intern(term[0]), *(intern_term(arg) for arg in term[1:]))
+    raise ValueError(f"not a ground term: {term!r}")
+
+
 def deref(term: Term) -> Term:
     """Follows variable bindings until an unbound variable or a non-variable."""
     while type(term) is list:

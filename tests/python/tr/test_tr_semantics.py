@@ -320,3 +320,13 @@ def test_bad_percepts_are_rejected():
         agent.set_percepts(["noted(a)"])
     with pytest.raises(Exception, match="expected a ground term"):
         agent.set_percepts(["sees(X)"])
+
+
+def test_terms_built_in_python_work_like_parsed_ones():
+    agent = agent_for(NESTED)
+    functor = "".join(["se", "es"])  # a string Python has not interned
+    agent.start_task(("top",), "t")
+    agent.set_percepts([(functor, "b")])
+    assert acts(agent.react(0.0)) == ["go(b)"]
+    with pytest.raises(ValueError, match="not a ground term"):
+        agent.set_percepts([("sees", True)])
