@@ -378,6 +378,7 @@ class Agent:
         return len(changes)
 
     def _note_changes(self, changes: list[tuple[int, Fact]]) -> None:
+        self.program.machine.memo.clear()
         self.state.beliefs_changed = True
         for task in self.state.tasks.values():
             if not task.stale and _affected(task.deps, changes):
@@ -402,6 +403,7 @@ class Agent:
         state.time = now
         ensure_recursion_limit()
         errors_before = len(state.errors)
+        self.program.machine.memo.clear()  # the machine may have served another agent
         versions = {name: task.version for name, task in state.tasks.items()}
         trigger = self._admit_and_kill(now)
         if state.beliefs_changed:
@@ -727,6 +729,7 @@ class Agent:
         """
         ensure_recursion_limit()
         machine = self.program.machine
+        machine.memo.clear()
         machine.bind(self.state.beliefs.relations, set().add,
                      lambda: self.state.time or 0.0, _SchedulerView(self, []))
         names, rows = self.program.solutions(text)

@@ -39,6 +39,7 @@ from cogbaxter.tr import runtime
 from cogbaxter.tr import tree as t
 from cogbaxter.tr.beliefs import RelationFacts
 from cogbaxter.tr.checker import expr_vars, goal_vars
+from cogbaxter.tr.memo import Memo
 from cogbaxter.tr.symbols import Key, Symbols
 from cogbaxter.tr.terms import (
     CONS,
@@ -236,6 +237,8 @@ class Machine:
         self.relation_arities: list[int] = []
         self.functions: dict[str, Callable[..., Any]] = {}
         self._setup()
+        self.memo = Memo(self.ns, self.trail, self.ns["unify"])
+        self.ns["MEMO"] = self.memo
 
     def _setup(self) -> None:
         ns = self.ns
@@ -254,6 +257,7 @@ class Machine:
         for (name, arity), function in runtime.BUILTIN_FUNCTIONS.items():
             ns[f"BF_{name}_{arity}"] = function
         ns["N_in"] = self._native_in
+        ns["N_split"] = self._native_split
         ns["N_task"] = self._native_task
         ns["N_resources"] = self._native_resources
         ns["N_get_active_resources"] = self._native_active
@@ -299,6 +303,48 @@ class Machine:
 
     def _native_in(self, x: Term, items: Term, k: Callable[[], Any]) -> Any:
         return self._each(x, runtime.list_of(items, "in"), k)
+
+    def _native_split(self, subject: Term, fixed: tuple[int | None, ...],
+                      k: Callable[..., Any]) -> Any:
+        """Calls ``k(part1, ..., partN)`` for every way of cutting the list into N
+        consecutive parts (a part of fixed length only with that length), shortest first
+        part first, then shortest second part, ... A part whose fixed length is -1 is
+        matched by ``_`` and passed as None instead of being built."""
+        tails = [runtime.list_cell(subject, "=?")]
+        while tails[-1] is not NIL:
+            tails.append(deref(tails[-1][2]))
+        items = [deref(cell[1]) for cell in tails[:-1]]
+        size = len(items)
+        trail = self.trail
+        last = len(fixed) - 1
+        parts: list[Term] = []
+
+        def cut(index: int, start: int) -> Any:
+            if index == last:
+                want = fixed[index]
+                if want is not None and want >= 0 and want != size - start:
+                    return None
+                mark = len(trail)
+                found = k(*parts, tails[start])
+                if found is None:  # a stopped search keeps its bindings
+                    while len(trail) > mark:
+                        trail.pop()[0] = None
+                return found
+            want = fixed[index]
+            if want is None or want < 0:
+                lengths: range | tuple[int, ...] = range(size - start + 1)
+            else:
+                lengths = (want,) if want <= size - start else ()
+            anonymous = want == -1
+            for length in lengths:
+                parts.append(None if anonymous else make_list(items[start:start + length]))
+                found = cut(index + 1, start + length)
+                parts.pop()
+                if found is not None:
+                    return found
+            return None
+
+        return cut(0, 0)
 
     def _pairs(self, a: Term, b: Term, pairs: list[tuple[Term, Term]],
                k: Callable[[], Any]) -> Any:
@@ -568,9 +614,22 @@ class Compiler:
         code = self.code
         name = self.relation_function(key)
         arity = key[1]
+        info = self.symbols.relations.get(key)
+        if info is not None and info.memo:
+            # The wrapper remembers the answers of the compiled rules (named *_rules).
+            bound = tuple(i for i, mode in enumerate(info.modes[0]) if mode == "!")
+            params = [f"a{i}" for i in range(arity)]
+            code.emit(f"def {name}({', '.join([*params, 'k'])}):")
+            with code.indent():
+                args = f"({', '.join(params)},)" if params else "()"
+                code.emit(f"return MEMO.relation({key!r}, {name}_rules, {bound!r}, {args}, k)")
+            code.emit("")
+            name = f"{name}_rules"
         params = [f"a{i}" for i in range(arity)]
         self.current_key = key
-        self.tco_allowed = any(self._tco_candidate(rule, key) for rule in rules)
+        self.tco_allowed = any(self._tco_candidate(rule, key) for rule in rules) and not (
+            info is not None and info.memo
+        )
         start = len(code.lines)
         code.emit(f"def {name}({', '.join([*params, 'k'])}):")
         with code.indent():
@@ -770,6 +829,13 @@ class Compiler:
         code = self.code
         name = self.function_name(key)
         params = [f"a{i}" for i in range(key[1])]
+        if self.symbols.functions[key].memo:
+            code.emit(f"def {name}({', '.join(params)}):")
+            with code.indent():
+                args = f"({', '.join(params)},)" if params else "()"
+                code.emit(f"return MEMO.function({key!r}, {name}_rules, {args})")
+            code.emit("")
+            name = f"{name}_rules"
         start = len(code.lines)
         code.emit(f"def {name}({', '.join(params)}):")
         with code.indent():
@@ -797,8 +863,15 @@ class Compiler:
                 with code.indent():
                     code.undo("_fm")
                     code.emit(fail)
+        head_vars = {v.name for arg in rule.head.args for v in expr_vars(arg)}
+        local = any(name not in head_vars for name in _expr_var_names(rule.value))
         value = self.term(rule.value, env)
-        code.emit(f"_fv = resolve({value})")
+        # Head variables alias the caller's (ground) arguments, which the undo below does
+        # not touch; only values bound by the '::' guard must be copied out first.
+        guarded = rule.commit is not None and not all(
+            self._inline(goal) for goal in flatten(rule.commit)
+        )
+        code.emit(f"_fv = resolve({value})" if local or guarded else f"_fv = {value}")
         code.undo("_fm")
         code.emit("return _fv")
 
@@ -828,6 +901,9 @@ class Compiler:
             self.result(f"{cont}()", ctx)
             return
         goal, rest = goals[0], goals[1:]
+        if isinstance(goal, t.ListSplit):
+            self.list_split(goal, rest, env, cont, ctx)
+            return
         assert isinstance(goal, t.Call)
         function, args = self._call_parts(goal, env)
         if not rest:
@@ -856,25 +932,39 @@ class Compiler:
             self.code.emit(ctx.fail)
 
     def _expand(self, goal: t.Goal) -> list[t.Goal]:
-        """Rewrites =? list splits into append calls; flattens conjunctions."""
+        """Flattens conjunctions; ``X in L`` becomes a call of the built-in relation."""
         if isinstance(goal, t.Conj | t.Exists):
             return [g for inner in flatten(goal) for g in self._expand(inner)]
         if isinstance(goal, t.Compare) and goal.op == "in":
             return [t.Call("in", (goal.left, goal.right), goal.pos)]
-        if not isinstance(goal, t.ListSplit):
-            return [goal]
-        parts = goal.parts
-        rest: t.Expr = goal.subject
-        out: list[t.Goal] = []
-        for pattern, condition in parts[:-1]:
-            remainder = t.Var(self.code.fresh("$split"), goal.pos)
-            out.append(t.Call("append", (pattern, remainder, rest), goal.pos))
-            out.extend(flatten(condition))
-            rest = remainder
-        last_pattern, last_condition = parts[-1]
-        out.append(t.Compare("=", last_pattern, rest, goal.pos))
-        out.extend(flatten(last_condition))
-        return out
+        return [goal]
+
+    def list_split(self, goal: t.ListSplit, rest: list[t.Goal], env: _Env, cont: str,
+                   ctx: _Ctx) -> None:
+        """``L =? P1 :: C1 <>? P2 ...``: the split points of the ground list are enumerated
+        natively (``N_split``), in the order nested ``append`` calls would give; each split's
+        parts are matched against the patterns and the conditions tested in turn."""
+        code = self.code
+        subject = self.term(goal.subject, env)
+        fixed = tuple(
+            len(pattern.items) if isinstance(pattern, t.ListExpr) and pattern.tail is None
+            else -1 if isinstance(pattern, t.Var) and pattern.anonymous else None
+            for pattern, _ in goal.parts
+        )
+        names = [code.fresh("_p") for _ in goal.parts]
+        inner: list[t.Goal] = []
+        for (pattern, condition), name in zip(goal.parts, names, strict=True):
+            synthetic = f"$part{name}"
+            env.names[synthetic] = name
+            env.assigned.add(name)
+            if not (isinstance(pattern, t.Var) and pattern.anonymous):
+                inner.append(t.Compare("=", pattern, t.Var(synthetic, goal.pos), goal.pos))
+            inner.extend(flatten(condition))
+        continuation = code.fresh("_s")
+        code.emit(f"def {continuation}({', '.join(names)}):")
+        with code.indent():
+            self.goals(inner + rest, env, cont, _CLOSURE)
+        self.result(f"N_split({subject}, {fixed!r}, {continuation})", ctx)
 
     def _call_parts(self, goal: t.Call, env: _Env) -> tuple[str, list[str]]:
         key = (goal.name, len(goal.args))

@@ -399,6 +399,17 @@ def _has_var(term: Term) -> bool:
     return False
 
 
+def list_cell(term: Term, where: str) -> Term:
+    """A complete list's first cell (or NIL), bindings followed; raises for non-lists."""
+    value = deref(term)
+    if (value is NIL or (type(value) is tuple and value[0] is CONS)) and (
+        list_items(value) is not None
+    ):
+        return value
+    raise EvalError(f"{where} needs a complete list, got {format_term(resolve(term))}",
+                    ("type_error", QString(where)))
+
+
 def list_of(term: Term, where: str) -> list[Term]:
     """The elements of a complete list (raises for anything else)."""
     items = list_items(term)

@@ -63,6 +63,7 @@ class RelationInfo:
         types: the argument types of the first signature.
         pos: where it is declared (-1 for built-ins).
         builtin: part of the prelude or native.
+        memo: declared ``mrel``: answers are remembered (see :mod:`~cogbaxter.tr.memo`).
     """
 
     name: str
@@ -72,11 +73,12 @@ class RelationInfo:
     types: tuple[Type, ...]
     pos: int
     builtin: bool = False
+    memo: bool = False
 
 
 @dataclass
 class FunctionInfo:
-    """A function declared with ``fun``/``mfun`` (or a built-in one)."""
+    """A function declared with ``fun``/``mfun`` (or a built-in one); ``memo`` for mfun."""
 
     name: str
     arity: int
@@ -84,6 +86,7 @@ class FunctionInfo:
     result: Type
     pos: int
     builtin: bool = False
+    memo: bool = False
 
 
 @dataclass
@@ -266,13 +269,15 @@ def _declare(symbols: Symbols, kind: str, signature: t.Signature, builtin: bool)
             existing.builtin == builtin
         ):
             existing.modes.append(_modes(signature))
+            existing.memo = existing.memo or kind == "mrel"
             return
         if existing is not None:
             symbols.error(f"{key[0]}/{key[1]} is already declared", signature.pos)
             return
         modes = _modes(signature) if relation_kind == "rel" else ("?",) * key[1]
         symbols.relations[key] = RelationInfo(
-            key[0], key[1], relation_kind, [modes], arg_types, signature.pos, builtin
+            key[0], key[1], relation_kind, [modes], arg_types, signature.pos, builtin,
+            memo=kind == "mrel",
         )
     elif kind in ("fun", "mfun"):
         if key in symbols.functions:
@@ -281,7 +286,8 @@ def _declare(symbols: Symbols, kind: str, signature: t.Signature, builtin: bool)
         assert signature.result is not None
         _check_type_names(symbols, signature.result)
         symbols.functions[key] = FunctionInfo(
-            key[0], key[1], arg_types, types.resolve(signature.result), signature.pos, builtin
+            key[0], key[1], arg_types, types.resolve(signature.result), signature.pos, builtin,
+            memo=kind == "mfun",
         )
     elif kind in ("tel", "tel_start", "tel_atomic"):
         if key in symbols.procedures:

@@ -92,20 +92,49 @@ def deref(term: Term) -> Term:
 
 def resolve(term: Term) -> Term:
     """The term with every bound variable replaced by its value (unbound cells stay)."""
-    term = deref(term)
-    if type(term) is tuple:
-        return tuple([term[0], *(resolve(arg) for arg in term[1:])])
-    return term
+    while type(term) is list:
+        value = term[0]
+        if value is None:
+            return term
+        term = value
+    if type(term) is not tuple:
+        return term
+    if term[0] is not CONS:
+        return (term[0], *[resolve(arg) for arg in term[1:]])
+    # Lists are resolved along their spine without recursion on the tail.
+    heads = []
+    while type(term) is tuple and term[0] is CONS:
+        heads.append(resolve(term[1]))
+        term = term[2]
+        while type(term) is list:
+            value = term[0]
+            if value is None:
+                break
+            term = value
+    result = resolve(term)
+    for head in reversed(heads):
+        result = (CONS, head, result)
+    return result
 
 
 def is_ground(term: Term) -> bool:
     """Whether ``term`` contains no unbound variable."""
-    term = deref(term)
-    if type(term) is list:
-        return False
-    if type(term) is tuple:
-        return all(is_ground(arg) for arg in term[1:])
-    return True
+    while True:
+        while type(term) is list:
+            value = term[0]
+            if value is None:
+                return False
+            term = value
+        if type(term) is not tuple:
+            return True
+        if term[0] is not CONS:
+            for arg in term[1:]:  # noqa: SIM110 - a generator is slower here
+                if not is_ground(arg):
+                    return False
+            return True
+        if not is_ground(term[1]):
+            return False
+        term = term[2]
 
 
 def make_list(items: Iterable[Term], tail: Term = NIL) -> Term:

@@ -209,3 +209,8 @@ def test_query_errors_point_into_the_query(program):
     agent = Agent(program)
     with pytest.raises(Exception, match=r"<query>:1:1: undefined relation nothere/0"):
         agent.query("nothere()")
+
+
+def test_the_first_split_that_satisfies_a_commit_keeps_its_bindings(agent):
+    assert values(agent, "once pair_split([a, b, c], B, b, A)", "A") == ["[c]"]
+    assert values(agent, "L = [a, b] & once (L =? X <>? Y)", "Y") == ["[a, b]"]
