@@ -38,6 +38,11 @@ SCENARIOS: dict[str, Scenario] = {
     s.name: s
     for s in (
         Scenario(
+            "parking",
+            "the paper's running example: a car parks 0.2-0.3 m from a wall (Section 3)",
+            "cogbaxter.examples.parking.scenario:main",
+        ),
+        Scenario(
             "towers-symbolic",
             "two arms build towers in the symbolic blocks world under a TR program",
             "cogbaxter.scenarios.towers_symbolic:main",
