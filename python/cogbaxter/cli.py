@@ -91,23 +91,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "list":
         print(_scenario_list())
         return 0
-    if args.command == "tr":
-        try:
-            return tr_command.main(args)
-        except CogbaxterError as exc:
-            print(f"cogbaxter: {exc}", file=sys.stderr)
-            return 1
     if args.command == "bench":
         return _bench(args.name, args.args)
-    scenario = SCENARIOS.get(args.scenario)
-    if scenario is None:
+    scenario = SCENARIOS.get(args.scenario) if args.command == "run" else None
+    if args.command == "run" and scenario is None:
         print(
             f"cogbaxter: unknown scenario '{args.scenario}'; known: {', '.join(SCENARIOS)}",
             file=sys.stderr,
         )
         return 2
     try:
-        return scenario.load()(args.args)
+        return tr_command.main(args) if scenario is None else scenario.load()(args.args)
     except CogbaxterError as exc:
         print(f"cogbaxter: {exc}", file=sys.stderr)
         return 1

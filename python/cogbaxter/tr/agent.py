@@ -238,6 +238,7 @@ class Agent:
         self.program = program
         self.clock = clock
         self.incremental = incremental
+        self._versions: dict[str, int] = {}
         self.state = state if state is not None else AgentState(program.new_beliefs())
         self._percept_ids = frozenset(
             number for key, number in program.machine.relation_ids.items()
@@ -405,6 +406,7 @@ class Agent:
         errors_before = len(state.errors)
         self.program.machine.memo.clear()  # the machine may have served another agent
         versions = {name: task.version for name, task in state.tasks.items()}
+        self._versions = versions
         trigger = self._admit_and_kill(now)
         if state.beliefs_changed:
             trigger = "beliefs"
@@ -511,7 +513,7 @@ class Agent:
         state = self.state
         task = state.tasks[name]
         if not retry and not self._due(task, now, cascade[0]):
-            if cascade[0]:
+            if cascade[0] and task.version == self._versions.get(name):
                 # Re-evaluating it would continue every level (nothing it read changed).
                 task.statuses = _continued(task.stack)
             return
@@ -550,22 +552,24 @@ class Agent:
             task.stale = False
         task.seen_epochs = (state.task_epoch, state.queue.epoch)
         if change is not None:
-            self._apply_change(task, change, keep_above=retry)
+            self._apply_change(task, change)
             task.version += 1
             cascade[0] = True
-        elif not retry:
+        elif not retry and task.version == self._versions.get(name):
+            # Unchanged in this reaction so far: every level continued. (After a change in
+            # an earlier round of the same reaction the chain shows that change, as the
+            # reference's log does.)
             task.statuses = _continued(task.stack)
         task.timeout = next_deadline(task.stack, now)
 
-    def _apply_change(self, task: TaskState, change: Change, keep_above: bool) -> None:
-        """Installs a new chain; ``keep_above`` keeps the statuses of the levels above the
-        change (a resource retry in the same round as the evaluation that set them)."""
+    def _apply_change(self, task: TaskState, change: Change) -> None:
+        """Installs a new chain; the levels above the change are continued."""
         statuses = []
         for level, frame in enumerate(change.stack):
             if isinstance(frame, WaitFrame):
                 statuses.append("waiting")
             elif level < change.level:
-                statuses.append(task.statuses[level] if keep_above else "continued")
+                statuses.append("continued")
             elif level == change.level and change.refired:
                 statuses.append("refired")
             else:
