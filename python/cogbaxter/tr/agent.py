@@ -40,6 +40,7 @@ from cogbaxter.tr.evaluator import (
     WaitFrame,
     next_deadline,
 )
+from cogbaxter.tr.memo import MemoTable
 from cogbaxter.tr.procedures import ProcedureCode
 from cogbaxter.tr.program import Program
 from cogbaxter.tr.runtime import EvalError, ensure_recursion_limit, stop_continuation
@@ -158,7 +159,7 @@ class TaskState:
     statuses: tuple[str, ...] = ()
     actions: tuple[Term, ...] = ()
     timeout: float = INF
-    deps: frozenset[Any] = frozenset()
+    deps: frozenset[Any] | set[Any] = frozenset()
     seen_epochs: tuple[int, int] = (-1, -1)
     stale: bool = True
     version: int = 0
@@ -185,6 +186,7 @@ class AgentState:
     task_epoch: int = 0
     names_used: int = 0
     beliefs_changed: bool = False
+    memo: MemoTable = field(default_factory=dict)
 
     def copy(self) -> AgentState:
         """An independent copy."""
@@ -192,7 +194,7 @@ class AgentState:
             self.beliefs.copy(), {name: task.copy() for name, task in self.tasks.items()},
             self.queue.copy(), list(self.starts), list(self.kills), dict(self.told),
             list(self.errors), self.time, self.task_epoch, self.names_used,
-            self.beliefs_changed,
+            self.beliefs_changed, dict(self.memo),
         )
 
 
@@ -379,7 +381,9 @@ class Agent:
         return len(changes)
 
     def _note_changes(self, changes: list[tuple[int, Fact]]) -> None:
-        self.program.machine.memo.clear()
+        memo = self.state.memo
+        for key in [key for key, (_, deps) in memo.items() if _touches(deps, changes)]:
+            del memo[key]
         self.state.beliefs_changed = True
         for task in self.state.tasks.values():
             if not task.stale and _affected(task.deps, changes):
@@ -404,7 +408,6 @@ class Agent:
         state.time = now
         ensure_recursion_limit()
         errors_before = len(state.errors)
-        self.program.machine.memo.clear()  # the machine may have served another agent
         versions = {name: task.version for name, task in state.tasks.items()}
         self._versions = versions
         trigger = self._admit_and_kill(now)
@@ -525,7 +528,7 @@ class Agent:
             deps.add(("$time",))
             return now
 
-        machine.bind(state.beliefs.relations, deps.add, now_function, view)
+        machine.bind(state.beliefs.relations, deps.add, now_function, view, state.memo)
         evaluation = Evaluation(program.procedures, resources_of=self._resources_of,
                                 guard_resources=program.has_atomic, task=name, now=now,
                                 scheduler=view, updates=updates)
@@ -545,10 +548,11 @@ class Agent:
             self._fail(task, task.call, message, now)
             cascade[0] = True
             return
+        # The recorded lookups are never modified once stored (copies share them).
         if retry:
-            task.deps = task.deps | frozenset(deps)
+            task.deps = task.deps | deps
         else:
-            task.deps = frozenset(deps)
+            task.deps = deps
             task.stale = False
         task.seen_epochs = (state.task_epoch, state.queue.epoch)
         if change is not None:
@@ -733,9 +737,8 @@ class Agent:
         """
         ensure_recursion_limit()
         machine = self.program.machine
-        machine.memo.clear()
         machine.bind(self.state.beliefs.relations, set().add,
-                     lambda: self.state.time or 0.0, _SchedulerView(self, []))
+                     lambda: self.state.time or 0.0, _SchedulerView(self, []), self.state.memo)
         names, rows = self.program.solutions(text)
         return [dict(zip(names, row, strict=True)) for row in rows]
 
@@ -744,10 +747,14 @@ def _continued(stack: tuple[Frame, ...]) -> tuple[str, ...]:
     return tuple("waiting" if isinstance(frame, WaitFrame) else "continued" for frame in stack)
 
 
-def _affected(deps: frozenset[Any], changes: list[tuple[int, Fact]]) -> bool:
-    """Whether a changed fact matches a lookup an evaluation made."""
-    if not deps:
-        return True
+def _affected(deps: frozenset[Any] | set[Any], changes: list[tuple[int, Fact]]) -> bool:
+    """Whether a changed fact matches a lookup a task's evaluation made (a task that has
+    recorded nothing yet counts as affected)."""
+    return not deps or _touches(deps, changes)
+
+
+def _touches(deps: frozenset[Any] | set[Any], changes: list[tuple[int, Fact]]) -> bool:
+    """Whether a changed fact matches one of the recorded lookups."""
     for relation, fact in changes:
         arity = len(fact)
         masks = _MASKS.get(arity)

@@ -39,7 +39,7 @@ from cogbaxter.tr import runtime
 from cogbaxter.tr import tree as t
 from cogbaxter.tr.beliefs import RelationFacts
 from cogbaxter.tr.checker import expr_vars, goal_vars
-from cogbaxter.tr.memo import Memo
+from cogbaxter.tr.memo import Memo, MemoTable
 from cogbaxter.tr.symbols import Key, Symbols
 from cogbaxter.tr.terms import (
     CONS,
@@ -81,7 +81,7 @@ class CompileError(Exception):
 
 # Names rebound for every evaluation (Machine.bind) stay globals; these never change.
 _FIXED_NAMES = re.compile(
-    r"\b(K\d+|TYPE\d+|SF_\w+|OP_\w+|BF_\w+|TR|TP|unify|CONS|NIL|TUPLE|STOP|STOPK|resolve|"
+    r"\b(K\d+|TYPE\d+|SF_\w+|OP_\w+|BF_\w+|TR|TP|unify|CONS|NIL|TUPLE|STOP|STOPK|EMPTYK|resolve|"
     r"deref|IS_GROUND|identical|NUM|ORDER|make_list|list_of|nomatch|EvalError|EMPTY|GENERIC|"
     r"type|len)\b"
 )
@@ -246,6 +246,7 @@ class Machine:
         ns.update(
             TR=trail, TP=trail.append, unify=runtime.make_unify(trail), NIL=NIL, CONS=CONS,
             TUPLE=TUPLE, STOP=runtime.STOP, STOPK=runtime.stop_continuation,
+            EMPTYK=tuple,
             resolve=resolve, deref=deref, IS_GROUND=is_ground, identical=runtime.identical,
             NUM=runtime.number, ORDER=order_key, make_list=make_list, list_of=runtime.list_of,
             nomatch=runtime.no_matching_function_rule, EvalError=runtime.EvalError,
@@ -264,13 +265,14 @@ class Machine:
         ns["N_get_waiting_resources"] = self._native_waiting
 
     def bind(self, relations: list[RelationFacts], record: Callable[[Any], None],
-             now: Callable[[], float], scheduler: Any) -> None:
-        """Sets the belief store, dependency recorder, clock and scheduler view."""
+             now: Callable[[], float], scheduler: Any, memo: MemoTable) -> None:
+        """Sets the belief store, dependency recorder, clock, scheduler view and memo table."""
         ns = self.ns
         ns["BSP"] = relations
         ns["DA"] = record
         ns["NOW"] = now
         ns["SCHED"] = scheduler
+        self.memo.table = memo
 
     # Python-implemented relations, same calling convention as compiled ones.
 
@@ -1240,6 +1242,7 @@ class Compiler:
         code = self.code
         name = code.fresh("Q")
         env = _Env(code)
+        start = len(code.lines)
         code.emit(f"def {name}({', '.join(f'i{n}' for n in range(len(inputs)))}):")
         with code.indent():
             for number, var in enumerate(inputs):
@@ -1249,18 +1252,20 @@ class Compiler:
                 if not env.seen(var):
                     code.emit(f"{env.py(var)} = [None]")
                     env.mark(var)
-            values = ", ".join(f"resolve({env.py(var)})" for var in outputs)
-            code.emit(f"def _out(): return ({values}{',' if outputs else ''})")
-            code.emit("def _g():")
-            with code.indent():
-                self.goals(flatten(goal), env, "_out", _CLOSURE)
+            if outputs:
+                values = ", ".join(f"resolve({env.py(var)})" for var in outputs)
+                code.emit(f"def _out(): return ({values},)")
+                final = "_out"
+            else:
+                final = "EMPTYK"
             code.emit("_qm = len(TR)")
             code.emit("try:")
             with code.indent():
-                code.emit("return _g()")
+                self.goals(flatten(goal), env, final, _CLOSURE)
             code.emit("finally:")
             with code.indent():
                 code.undo("_qm")
+        code.bind_fast_locals(start)
         code.emit("")
         self.finish()
         return self.machine.ns[name]  # type: ignore[no-any-return]
@@ -1270,6 +1275,7 @@ class Compiler:
         code = self.code
         name = code.fresh("E")
         env = _Env(code)
+        start = len(code.lines)
         code.emit(f"def {name}({', '.join(f'i{n}' for n in range(len(inputs)))}):")
         with code.indent():
             for number, var in enumerate(inputs):
@@ -1284,6 +1290,7 @@ class Compiler:
             code.emit("finally:")
             with code.indent():
                 code.undo("_qm")
+        code.bind_fast_locals(start)
         code.emit("")
         self.finish()
         return self.machine.ns[name]  # type: ignore[no-any-return]

@@ -3,12 +3,14 @@
 A call of an ``mrel`` relation whose ``!`` arguments are ground computes *all* the answers
 for those arguments (the others replaced by fresh variables) and remembers them; later calls
 with the same ``!`` arguments reuse the answers, unified with the call's other arguments. An
-``mfun`` function remembers its value for each ground argument tuple. Answers that depend on
-the belief store are only valid while it is unchanged, so the agent clears the memo table
-whenever the beliefs change (and at the start of each reaction). Each entry keeps the belief
-lookups that computed it; a call that reuses it records them again, so the agent's
-dependency tracking sees through the memo table. Answers that read the clock, the task list
-or the resource state are not remembered.
+``mfun`` function remembers its value for each ground argument tuple. Each entry keeps the
+belief-store lookups that computed it: when the beliefs change, the agent drops exactly the
+entries that read a changed fact (as QuLog does), and a call that reuses an entry records its
+lookups again, so the agent's dependency tracking sees through the memo table. Answers that
+read the clock, the task list or the resource state are not remembered.
+
+The table belongs to the agent state (it is copied with it); the machine works on the table
+bound for the current evaluation.
 """
 
 from __future__ import annotations
@@ -16,9 +18,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from cogbaxter.tr.terms import Term, is_ground, resolve
+from cogbaxter.tr.terms import Term, ground_value, resolve
 
 Continuation = Callable[[], Any]
+MemoTable = dict[tuple[Any, ...], tuple[Any, frozenset[Any]]]
+"""Remembered answers: (relation or function, inputs) -> (answers or value, lookups)."""
 _VOLATILE = frozenset({("$time",), ("$tasks",), ("$resources",)})
 
 
@@ -36,11 +40,7 @@ class Memo:
         self.ns = ns
         self.trail = trail
         self.unify = unify
-        self.table: dict[tuple[Any, ...], tuple[Any, frozenset[Any]]] = {}
-
-    def clear(self) -> None:
-        """Forgets every remembered answer."""
-        self.table.clear()
+        self.table: MemoTable = {}
 
     def _record(self, deps: frozenset[Any]) -> None:
         record = self.ns["DA"]
@@ -63,8 +63,8 @@ class Memo:
     def relation(self, key: Any, implementation: Callable[..., Any], bound: tuple[int, ...],
                  args: tuple[Term, ...], k: Continuation) -> Any:
         """A call of an mrel relation (its compiled rules are ``implementation``)."""
-        inputs = tuple(resolve(args[i]) for i in bound)
-        if not all(is_ground(value) for value in inputs):
+        inputs = tuple(ground_value(args[i]) for i in bound)
+        if None in inputs:
             return implementation(*args, k)
         entry_key = (key, inputs)
         entry = self.table.get(entry_key)
@@ -114,13 +114,15 @@ class Memo:
     def function(self, key: Any, implementation: Callable[..., Term],
                  args: tuple[Term, ...]) -> Term:
         """A call of an mfun function (its compiled rules are ``implementation``)."""
-        values = tuple(resolve(arg) for arg in args)
+        values = tuple(ground_value(arg) for arg in args)
+        if None in values:
+            return implementation(*args)
         entry_key = (key, values)
         entry = self.table.get(entry_key)
         if entry is not None:
             self._record(entry[1])
             return entry[0]
         value, deps = self._computing(lambda: implementation(*values))
-        if not deps & _VOLATILE and all(is_ground(v) for v in values):
+        if not deps & _VOLATILE:
             self.table[entry_key] = (value, deps)
         return value

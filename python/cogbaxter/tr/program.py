@@ -8,6 +8,7 @@ time: the compiled code has a single trail).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -129,7 +130,7 @@ class Program:
     _compiler: Compiler = field(repr=False)
     _query_cache: dict[str, Any] = field(default_factory=dict, repr=False)
 
-    @property
+    @functools.cached_property
     def has_atomic(self) -> bool:
         """Whether tasks share resources through ``tel_atomic`` procedures."""
         return self.symbols.has_atomic

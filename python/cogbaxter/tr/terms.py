@@ -117,6 +117,33 @@ def resolve(term: Term) -> Term:
     return result
 
 
+def plain(term: Term) -> bool:
+    """Whether ``term`` contains no variable cell at all, bound or not (so it is ground and
+    :func:`resolve` would return an equal copy of it)."""
+    while True:
+        if type(term) is list:
+            return False
+        if type(term) is not tuple:
+            return True
+        if term[0] is not CONS:
+            for arg in term[1:]:  # noqa: SIM110 - a generator is slower here
+                if not plain(arg):
+                    return False
+            return True
+        if not plain(term[1]):
+            return False
+        term = term[2]
+
+
+def ground_value(term: Term) -> Term | None:
+    """``term`` with its bindings resolved if it is ground (itself when it is plain), or
+    None if it contains an unbound variable."""
+    if plain(term):
+        return term
+    value = resolve(term)
+    return value if is_ground(value) else None
+
+
 def is_ground(term: Term) -> bool:
     """Whether ``term`` contains no unbound variable."""
     while True:
