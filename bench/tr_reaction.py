@@ -9,12 +9,19 @@ what the reference implementation does) and the default, which skips tasks that 
 nothing that changed. The same-run baseline is hand-written Python computing, from the same
 facts, the part of each tower already in place and the block each tower needs next.
 
+The second part repeats the reference implementation's own latency measurement (see
+``tests/python/tr/oracle/README.md``): its two-arm program with three tasks on the
+sixteen-block scene of the ``two_arm_towers.sixteen`` trace, alternating between the scene's
+first two percept sets (block b on the shared table, then held by the right arm), each of
+which changes a task's action.
+
     .venv/bin/python bench/tr_reaction.py [--quick]
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import random
 import statistics
 import time
@@ -26,7 +33,10 @@ from cogbaxter.tr import Agent, load_file
 from cogbaxter.tr.naming import fact_to_term, term_to_action
 from cogbaxter.world.symbolic import SymbolicWorld
 
-PROGRAM = Path(__file__).resolve().parents[1] / "python/cogbaxter/tr/programs/two_arm_towers.qlg"
+ROOT = Path(__file__).resolve().parents[1]
+PROGRAM = ROOT / "python/cogbaxter/tr/programs/two_arm_towers.qlg"
+ORACLE = ROOT / "tests/python/tr/oracle"
+REFERENCE_SCENE_MS = {"updates": 0.99, "all": 3.36}  # oracle README, this machine
 TOWERS = (("t1", "ABCDE", "left"), ("t2", "FGHIJ", "left"), ("t3", "KLMNOP", "right"))
 REFERENCE_MS = 0.8  # TeleoR, percept update to next action message over Pedro (REFERENCE.md)
 TARGET_MS = 0.5
@@ -89,6 +99,28 @@ def measure(program: object, agent: Agent, world: SymbolicWorld, incremental: bo
     return times
 
 
+def reference_scene(incremental: bool, repeats: int) -> list[float]:
+    """Times the alternation the reference was measured on, with its program and scene."""
+    trace = json.loads((ORACLE / "two_arm_towers.sixteen.json").read_text())
+    program = load_file(ORACLE / trace["program"])
+    agent = Agent(program, incremental=incremental)
+    for call, name in zip(trace["tasks"], trace["task_names"], strict=True):
+        agent.start_task(call, name)
+    first, second = (trace["steps"][i]["percepts"] for i in (0, 1))
+    agent.set_percepts(first)
+    agent.react(0.0)
+    times = []
+    now = 0.0
+    for index in range(repeats):
+        now += 1.0
+        start = time.perf_counter()
+        agent.set_percepts(second if index % 2 == 0 else first)
+        reaction = agent.react(now)
+        times.append(time.perf_counter() - start)
+        assert reaction.changed, "each percept change changes a task's actions"
+    return times
+
+
 def summary(times: list[float]) -> str:
     ordered = sorted(times)
     quartile = len(ordered) // 4
@@ -129,6 +161,19 @@ def main() -> None:
     print(f"  target median <= {TARGET_MS} ms for a full re-evaluation: "
           + ("met" if full_median * 1e3 <= TARGET_MS else "NOT met")
           + f"; reference TeleoR: about {REFERENCE_MS} ms from percept update to action")
+    if not ORACLE.exists():
+        return
+    count = 20 if args.quick else 400
+    scene_full = reference_scene(incremental=False, repeats=count)
+    scene_fast = reference_scene(incremental=True, repeats=count)
+    print(f"reference scene (two_arm_towers.sixteen, the oracle's program), {count} "
+          "alternations, full percept sets")
+    print(f"  full re-evaluation:    {summary(scene_full)}")
+    print(f"  incremental (default): {summary(scene_fast)}")
+    print("  the reference TeleoR measured on this machine, percept message to first action "
+          f"message over Pedro: {REFERENCE_SCENE_MS['updates']} ms with 'updates', "
+          f"{REFERENCE_SCENE_MS['all']} ms with 'all'; full / reference 'updates' = "
+          f"{statistics.median(scene_full) * 1e3 / REFERENCE_SCENE_MS['updates']:.2f}")
 
 
 if __name__ == "__main__":

@@ -9,7 +9,6 @@ not).
 
 from __future__ import annotations
 
-import dataclasses
 import re
 from dataclasses import dataclass
 from enum import Enum
@@ -195,7 +194,8 @@ def tokenize(text: str, source: str = "<string>",
             spaced = True
         else:
             if group == "int":
-                token = Token(Kind.INT, lexeme, int(lexeme), position, line, column, spaced)
+                token = Token(Kind.INT, lexeme, int(lexeme), position, line, column, spaced,
+                              end=found.end())
             elif group == "radix":
                 try:
                     value = _radix_value(lexeme)
@@ -203,22 +203,29 @@ def tokenize(text: str, source: str = "<string>",
                     raise SourceError.at(
                         f"malformed number {lexeme!r}: {exc}", source, text, position
                     ) from exc
-                token = Token(Kind.INT, lexeme, value, position, line, column, spaced)
+                token = Token(Kind.INT, lexeme, value, position, line, column, spaced,
+                              end=found.end())
             elif group == "float":
-                token = Token(Kind.FLOAT, lexeme, float(lexeme), position, line, column, spaced)
+                token = Token(Kind.FLOAT, lexeme, float(lexeme), position, line, column, spaced,
+                              end=found.end())
             elif group == "var":
-                token = Token(Kind.VAR, lexeme, None, position, line, column, spaced)
+                token = Token(Kind.VAR, lexeme, None, position, line, column, spaced,
+                              end=found.end())
             elif group == "word":
-                token = Token(Kind.ATOM, lexeme, None, position, line, column, spaced)
+                token = Token(Kind.ATOM, lexeme, None, position, line, column, spaced,
+                              end=found.end())
             elif group == "qatom":
                 name = _unescape(lexeme[1:-1].replace("''", "'"), source, text, position + 1)
-                token = Token(Kind.ATOM, name, None, position, line, column, spaced, True)
+                token = Token(Kind.ATOM, name, None, position, line, column, spaced, True,
+                              end=found.end())
             elif group == "string":
                 value_text = _unescape(lexeme[1:-1], source, text, position + 1)
-                token = Token(Kind.STRING, value_text, None, position, line, column, spaced)
+                token = Token(Kind.STRING, value_text, None, position, line, column, spaced,
+                              end=found.end())
             else:
-                token = Token(Kind.PUNCT, lexeme, None, position, line, column, spaced)
-            tokens.append(dataclasses.replace(token, end=found.end()))
+                token = Token(Kind.PUNCT, lexeme, None, position, line, column, spaced,
+                              end=found.end())
+            tokens.append(token)
             spaced = False
             if group == "string" and "\n" in lexeme:
                 line += lexeme.count("\n")

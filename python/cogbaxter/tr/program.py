@@ -129,6 +129,7 @@ class Program:
     initial_facts: tuple[tuple[int, tuple[Term, ...]], ...]
     _compiler: Compiler = field(repr=False)
     _query_cache: dict[str, Any] = field(default_factory=dict, repr=False)
+    _term_cache: dict[str, Term] = field(default_factory=dict, repr=False)
 
     @functools.cached_property
     def has_atomic(self) -> bool:
@@ -178,8 +179,12 @@ class Program:
         Raises:
             SourceError: on a syntax error, a variable, or a function call.
         """
-        expr = parse_expr(text, "<term>")
-        return ground_term(expr, text)
+        found = self._term_cache.get(text)
+        if found is None:
+            found = ground_term(parse_expr(text, "<term>"), text)
+            if len(self._term_cache) < 100_000:  # percepts repeat: parse each text once
+                self._term_cache[text] = found
+        return found
 
     def fact(self, value: Term | str) -> tuple[int, tuple[Term, ...]]:
         """``(relation number, arguments)`` of a ground percept or dyn fact, given as text
