@@ -632,12 +632,18 @@ class Agent:
                     trail.pop()[0] = None
             return found
 
-        forgets: list[tuple[int, Fact]] = []
         changes: list[tuple[int, Fact]] = []
+
+        def fact(term: Term) -> tuple[int, Fact]:
+            try:
+                return program.fact(term)
+            except ValueError as exc:
+                raise EvalError(f"a ++ update: {exc}", ("type_error", term)) from exc
+
         for kind, groups in updates:
             if kind == "remember":
                 for fact_term in groups[0]:
-                    entry = program.fact(fact_term)
+                    entry = fact(fact_term)
                     if beliefs.add(*entry, front=False):
                         changes.append(entry)
             elif kind == "forget":
@@ -646,16 +652,15 @@ class Agent:
                         if beliefs.remove(*entry):
                             changes.append(entry)
             else:
-                keep = {program.fact(fact_term) for fact_term in groups[1]}
+                keep = {fact(fact_term) for fact_term in groups[1]}
                 for pattern in groups[0]:
                     for entry in matching(pattern):
                         if entry not in keep and beliefs.remove(*entry):
                             changes.append(entry)
                 for fact_term in groups[1]:
-                    entry = program.fact(fact_term)
+                    entry = fact(fact_term)
                     if beliefs.add(*entry, front=False):
                         changes.append(entry)
-        del forgets
         if changes:
             beliefs.refresh()
             self._note_changes(changes)

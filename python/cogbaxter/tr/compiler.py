@@ -235,7 +235,6 @@ class Machine:
         self.source = ""
         self.relation_ids: dict[Key, int] = {}
         self.relation_arities: list[int] = []
-        self.functions: dict[str, Callable[..., Any]] = {}
         self._setup()
         self.memo = Memo(self.ns, self.trail, self.ns["unify"])
         self.ns["MEMO"] = self.memo

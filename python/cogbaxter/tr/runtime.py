@@ -69,19 +69,6 @@ def instantiation_error(what: str) -> EvalError:
     return EvalError(f"{what} is an unbound variable", ("instantiation_error", QString(what)))
 
 
-class Trail:
-    """The binding trail: variable cells in binding order."""
-
-    def __init__(self) -> None:
-        self.cells: list[list[Term]] = []
-
-    def undo(self, mark: int) -> None:
-        """Unbinds every cell bound since ``mark``."""
-        cells = self.cells
-        while len(cells) > mark:
-            cells.pop()[0] = None
-
-
 def make_unify(trail: list[list[Term]]) -> Callable[[Term, Term], bool]:
     """A general unification function recording bindings on ``trail``."""
     push = trail.append
@@ -427,7 +414,6 @@ __all__ = [
     "STOP",
     "UNARY_OPERATORS",
     "EvalError",
-    "Trail",
     "compare_numbers",
     "ground_or_fail",
     "identical",

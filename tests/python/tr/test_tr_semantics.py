@@ -2,7 +2,7 @@
 
 import pytest
 
-from cogbaxter.tr import Agent, format_term, load
+from cogbaxter.tr import Agent, EvalError, format_term, load
 
 DECLS = """\
 def thing ::= a | b | c
@@ -330,3 +330,17 @@ def test_terms_built_in_python_work_like_parsed_ones():
     assert acts(agent.react(0.0)) == ["go(b)"]
     with pytest.raises(ValueError, match="not a ground term"):
         agent.set_percepts([("sees", True)])
+
+
+def test_an_update_that_remembers_an_ill_typed_fact_is_an_error():
+    agent = agent_for("""\
+counter(0)
+tel p()
+p() {
+    counter(N) & N > 5 ~> ()
+    counter(N) & M = N - 1 ~+> forget_remember([counter(N)], [counter(M)])
+}
+""")
+    agent.start_task("p()", "t")
+    with pytest.raises(EvalError, match="not of type nat"):
+        agent.react(0.0)
