@@ -196,7 +196,7 @@ def tr_node(program: Program, name: str = "tr", *, requests: Iterable[TaskReques
         return TRBelief(state, now, belief.cycles + 1)
 
     def act(actions: frozenset[tuple[str, ...]], belief: TRBelief) -> TRBelief:
-        for chosen, after in belief._reactions.values():
+        for chosen, after in reversed(list(belief._reactions.values())):  # latest π first
             if chosen == actions:
                 return after
         current = frozenset(TaskRequest(n, format_term(t.call))
