@@ -10,7 +10,7 @@ from pathlib import Path
 
 from cogbaxter import __version__
 from cogbaxter.errors import CogbaxterError
-from cogbaxter.scenarios import SCENARIOS
+from cogbaxter.scenarios import SCENARIOS, tr_command
 
 
 def _scenario_list() -> str:
@@ -40,6 +40,7 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("scenario", metavar="SCENARIO", help="one of: " + ", ".join(SCENARIOS))
     run.add_argument("args", nargs=argparse.REMAINDER, help="the scenario's options")
     commands.add_parser("list", help="list the scenarios")
+    tr_command.add_parser(commands)
     bench = commands.add_parser(
         "bench",
         help="run a benchmark from bench/ (source checkouts)",
@@ -92,15 +93,15 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.command == "bench":
         return _bench(args.name, args.args)
-    scenario = SCENARIOS.get(args.scenario)
-    if scenario is None:
+    scenario = SCENARIOS.get(args.scenario) if args.command == "run" else None
+    if args.command == "run" and scenario is None:
         print(
             f"cogbaxter: unknown scenario '{args.scenario}'; known: {', '.join(SCENARIOS)}",
             file=sys.stderr,
         )
         return 2
     try:
-        return scenario.load()(args.args)
+        return tr_command.main(args) if scenario is None else scenario.load()(args.args)
     except CogbaxterError as exc:
         print(f"cogbaxter: {exc}", file=sys.stderr)
         return 1
