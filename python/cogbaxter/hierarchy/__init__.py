@@ -4,7 +4,8 @@
 paper                       cogbaxter                                           defined
 ==========================  ==================================================  =========
 L = (S, A, T, O)            :class:`CognitiveLanguage` (sets are :class:`Domain`)  Def. 1
-N = (L, Π, λ, τ, γ, s⁰, π⁰)  :class:`CognitiveNode`, :class:`Policy`              Def. 1
+N = (L, Π, λ, τ, γ, s⁰, π⁰)  :class:`CognitiveNode`, :class:`Policy`,            Def. 1
+                            :class:`PolicyFamily` (Π = {π_θ | θ ∈ Θ})
 H = (N, N₀, F), ⟨φ, ψ⟩       :class:`CognitiveHierarchy`, :class:`Connection`     Def. 2
 Q = (N, s, π, a)            :class:`ActiveNode`                                  Def. 3
 X = (H, Q)                  :class:`ActiveHierarchy`, ``ActiveHierarchy.initial``  Def. 4
@@ -39,7 +40,13 @@ from cogbaxter.hierarchy.language import (
     FiniteSet,
     OfType,
 )
-from cogbaxter.hierarchy.node import CognitiveNode, Policy, keep_belief, replace_with_observation
+from cogbaxter.hierarchy.node import (
+    CognitiveNode,
+    Policy,
+    PolicyFamily,
+    keep_belief,
+    replace_with_observation,
+)
 from cogbaxter.hierarchy.observer import CycleRecord, NodeRecord, Observer, Recorder
 from cogbaxter.hierarchy.process import (
     action_update,
@@ -68,6 +75,7 @@ __all__ = [
     "Observer",
     "OfType",
     "Policy",
+    "PolicyFamily",
     "Recorder",
     "SensingFunction",
     "TaskParameterFunction",

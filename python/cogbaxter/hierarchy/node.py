@@ -9,31 +9,105 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
-from typing import Any, Generic
+from typing import Any, Generic, TypeVar
 
 from cogbaxter.hierarchy.errors import LanguageError
-from cogbaxter.hierarchy.language import A, CognitiveLanguage, O, S, T
+from cogbaxter.hierarchy.language import ANYTHING, A, CognitiveLanguage, Domain, O, S, T
+
+P = TypeVar("P")  # the parameter of a policy family
 
 
 @dataclass(frozen=True, eq=False)
 class Policy(Generic[S, A]):
     """A policy π: S → 2^A, with a name for traces.
 
-    Policies compare by identity: two policies with the same name are different policies.
+    A policy made on its own compares by identity: two such policies with the same name are
+    different policies. A member π_θ of a :class:`PolicyFamily` equals every other π_θ of that
+    family with an equal parameter θ.
 
     Attributes:
         name: shown in traces and error messages.
         act: maps a belief state to the set of actions to take.
+        family: the family the policy belongs to, if any.
+        parameter: θ, for a member of a family.
     """
 
     name: str
     act: Callable[[S], frozenset[A]]
+    family: PolicyFamily[Any, S, A] | None = field(default=None, repr=False)
+    parameter: Any = field(default=None, repr=False)
 
     def __call__(self, belief: S) -> frozenset[A]:
         return self.act(belief)
 
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if not isinstance(other, Policy) or self.family is None:
+            return False
+        return self.family is other.family and self.parameter == other.parameter
+
+    def __hash__(self) -> int:
+        return id(self) if self.family is None else hash((id(self.family), self.parameter))
+
     def __repr__(self) -> str:
         return f"Policy({self.name!r})"
+
+
+class PolicyFamily(Domain, Generic[P, S, A]):
+    """A set of policies indexed by a parameter: Π = {π_θ | θ ∈ Θ}, π_θ(s) = act(θ, s).
+
+    For a node whose policy depends on a task parameter drawn from a large or infinite set
+    (a goal pose, the towers asked for), where Π cannot be listed. ``family(θ)`` is π_θ; the
+    family is a :class:`Domain`, so it can stand for Π in :class:`CognitiveNode`.
+
+    When the node's action update needs θ (to advance the progress the policy makes towards
+    it), let π_θ include θ in its actions, as an action that only the node itself reads; the
+    task parameter functions of the connections below leave it out.
+
+    Args:
+        name: the family's name; a member is shown as ``name(label(θ))``.
+        act: computes π_θ(s) from θ and s.
+        parameters: Θ; a parameter outside it is a :class:`LanguageError`.
+        label: how θ is shown (default ``repr``).
+    """
+
+    def __init__(
+        self,
+        name: str,
+        act: Callable[[P, S], frozenset[A]],
+        parameters: Domain = ANYTHING,
+        label: Callable[[P], str] = repr,
+    ) -> None:
+        self.name = name
+        self.act = act
+        self.parameters = parameters
+        self.label = label
+
+    def __call__(self, parameter: P) -> Policy[S, A]:
+        """π_θ for θ = ``parameter``.
+
+        Raises:
+            LanguageError: if θ is not in the family's parameter set.
+        """
+        if self.parameters.checked and parameter not in self.parameters:
+            raise LanguageError(
+                f"policy family {self.name!r}: {parameter!r} is not in its parameters "
+                f"{self.parameters}"
+            )
+        act = self.act
+        return Policy(
+            f"{self.name}({self.label(parameter)})",
+            lambda belief: act(parameter, belief),
+            self,
+            parameter,
+        )
+
+    def __contains__(self, item: object) -> bool:
+        return isinstance(item, Policy) and item.family is self
+
+    def __str__(self) -> str:
+        return f"{{{self.name}(θ) | θ ∈ {self.parameters}}}"
 
 
 def keep_belief(actions: frozenset[Any], belief: S) -> S:
@@ -68,11 +142,13 @@ class CognitiveNode(Generic[S, A, T, O]):
         initial_policy: π⁰ ∈ Π.
         observation_update: τ: 2^O × S → S.
         action_update: γ: 2^A × S → S; defaults to :func:`keep_belief`.
-        policies: Π; defaults to {π⁰}. ``initial_policy`` is added if missing.
+        policies: Π: the policies, listed (``initial_policy`` is added if missing; defaults
+            to {π⁰}), or a :class:`Domain` of them such as a :class:`PolicyFamily`, which
+            must then contain π⁰.
         select_policy: λ: 2^T → Π with λ({}) = π⁰; defaults to the constant π⁰.
 
     Raises:
-        LanguageError: if s⁰ ∉ S, λ({}) ≠ π⁰, or λ({}) fails.
+        LanguageError: if s⁰ ∉ S, π⁰ ∉ Π, λ({}) ≠ π⁰, or λ({}) fails.
     """
 
     name: str
@@ -81,12 +157,19 @@ class CognitiveNode(Generic[S, A, T, O]):
     initial_policy: Policy[S, A]
     observation_update: Callable[[frozenset[O], S], S]
     action_update: Callable[[frozenset[A], S], S] = keep_belief
-    policies: Iterable[Policy[S, A]] = ()
+    policies: Iterable[Policy[S, A]] | Domain = ()
     select_policy: Callable[[frozenset[T]], Policy[S, A]] | None = None
 
     def __post_init__(self) -> None:
-        policies = frozenset(self.policies) | {self.initial_policy}
-        object.__setattr__(self, "policies", policies)
+        if isinstance(self.policies, Domain):
+            if self.initial_policy not in self.policies:
+                raise LanguageError(
+                    f"node {self.name!r}: the initial policy {self.initial_policy!r} is not "
+                    f"in Π = {self.policies}"
+                )
+        else:
+            policies = frozenset(self.policies) | {self.initial_policy}
+            object.__setattr__(self, "policies", policies)
         if self.select_policy is None:
             initial = self.initial_policy
             object.__setattr__(self, "select_policy", lambda _task_parameters: initial)
@@ -99,7 +182,7 @@ class CognitiveNode(Generic[S, A, T, O]):
             selected = self.policy_for(frozenset())
         except LanguageError as exc:
             raise LanguageError(f"node {self.name!r}: λ({{}}) must be π⁰: {exc}") from exc
-        if selected is not self.initial_policy:
+        if selected != self.initial_policy:
             raise LanguageError(
                 f"node {self.name!r}: λ({{}}) selects {selected!r}, but must select the "
                 f"initial policy {self.initial_policy!r} (Definition 1)"

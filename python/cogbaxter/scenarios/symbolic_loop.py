@@ -38,8 +38,7 @@ class LoopTask:
     tower: tuple[tuple[str, ...], str] | None = None
 
 
-def tower_task(name: str, blocks: Sequence[str], table: str, arm: str | None = None
-               ) -> LoopTask:
+def tower_task(name: str, blocks: Sequence[str], table: str, arm: str | None = None) -> LoopTask:
     """The task building ``blocks`` (top first) on ``table``: ``makeTower(arm, [..], table)``
     for two-arm programs, ``makeTower([..])`` when ``arm`` is None."""
     listed = format_term(blocks_term(blocks))
@@ -87,9 +86,11 @@ class TowerRun:
         return not self.errors and bool(self.done)
 
 
-def scheduling_violations(before: ResourceState, after: ResourceState,
-                          overlap: Callable[[tuple[object, ...], tuple[object, ...]], bool]
-                          ) -> list[str]:
+def scheduling_violations(
+    before: ResourceState,
+    after: ResourceState,
+    overlap: Callable[[tuple[object, ...], tuple[object, ...]], bool],
+) -> list[str]:
     """Checks one reaction against the scheduling rules.
 
     No two running tasks hold overlapping resources; a task that started running did not
@@ -98,7 +99,7 @@ def scheduling_violations(before: ResourceState, after: ResourceState,
     found = []
     running = list(after.running)
     for index, (task, resources) in enumerate(running):
-        for other, others in running[index + 1:]:
+        for other, others in running[index + 1 :]:
             if resources and others and overlap(resources, others):
                 found.append(f"{task} and {other} both hold {resources} / {others}")
     was_running = {task for task, _ in before.running}
@@ -117,10 +118,14 @@ def scheduling_violations(before: ResourceState, after: ResourceState,
 def _record(result: TowerRun, agent: Agent, rechained: frozenset[str], now: float) -> None:
     for name in sorted(rechained):
         if name in agent.state.tasks:
-            result.timeline.append(TimelineEntry(
-                now, name, tuple(str(f) for f in agent.chain(name)),
-                tuple(format_term(a) for a in agent.actions[name]),
-            ))
+            result.timeline.append(
+                TimelineEntry(
+                    now,
+                    name,
+                    tuple(str(f) for f in agent.chain(name)),
+                    tuple(format_term(a) for a in agent.actions[name]),
+                )
+            )
 
 
 def _done(agent: Agent, name: str, task: LoopTask, world: SymbolicWorld) -> bool:
@@ -130,10 +135,18 @@ def _done(agent: Agent, name: str, task: LoopTask, world: SymbolicWorld) -> bool
     return task.tower is None or world.tower_built(*task.tower)
 
 
-def run_towers(program: Program, world: SymbolicWorld, tasks: Sequence[LoopTask], *,
-               human: Human | None = None, dt: float = 0.25, until: float = 600.0,
-               check_scheduling: bool = False, record: bool = True,
-               on_cycle: Callable[[Agent, SymbolicWorld], None] | None = None) -> TowerRun:
+def run_towers(
+    program: Program,
+    world: SymbolicWorld,
+    tasks: Sequence[LoopTask],
+    *,
+    human: Human | None = None,
+    dt: float = 0.25,
+    until: float = 600.0,
+    check_scheduling: bool = False,
+    record: bool = True,
+    on_cycle: Callable[[Agent, SymbolicWorld], None] | None = None,
+) -> TowerRun:
     """Runs the tasks until every one is done (or ``until`` seconds).
 
     Raises:
@@ -145,15 +158,19 @@ def run_towers(program: Program, world: SymbolicWorld, tasks: Sequence[LoopTask]
     for task in tasks:
         agent.start_task(task.call, task.name)
     goals: Mapping[str, LoopTask] = {task.name: task for task in tasks}
-    declared = {(name, arity) for name, arity in program.symbols.relations
-                if program.declares_percept(name, arity)}
+    declared = {
+        (name, arity)
+        for name, arity in program.symbols.relations
+        if program.declares_percept(name, arity)
+    }
     result = TowerRun()
     started = time.perf_counter()
     while world.time <= until:
         if human is not None:
             human.act(world)
-        percepts = [fact_to_term(fact) for fact in world.percepts()
-                    if (fact[0], len(fact) - 1) in declared]
+        percepts = [
+            fact_to_term(fact) for fact in world.percepts() if (fact[0], len(fact) - 1) in declared
+        ]
         agent.set_percepts(percepts)
         before = agent.resources if check_scheduling else None
         reaction = agent.react(world.time)
@@ -167,8 +184,10 @@ def run_towers(program: Program, world: SymbolicWorld, tasks: Sequence[LoopTask]
         if record:
             _record(result, agent, reaction.rechained, world.time)
         for name, task in goals.items():
-            if name not in result.done and name in agent.state.tasks and _done(
-                agent, name, task, world
+            if (
+                name not in result.done
+                and name in agent.state.tasks
+                and _done(agent, name, task, world)
             ):
                 result.done[name] = world.time
         if on_cycle is not None:

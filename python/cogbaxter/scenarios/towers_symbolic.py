@@ -54,24 +54,45 @@ def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cogbaxter run towers-symbolic",
         description="Two arms and a TR program build towers in the symbolic blocks world "
-                    "while a human helps and hinders.",
+        "while a human helps and hinders.",
     )
-    parser.add_argument("--tower", action="append", metavar="ARM:LETTERS",
-                        help="a tower to build, top block first (repeatable; default "
-                             "right:LAB and left:COT)")
-    parser.add_argument("--extra", default="XY", metavar="LETTERS",
-                        help="blocks that belong to no tower (default XY)")
+    parser.add_argument(
+        "--tower",
+        action="append",
+        metavar="ARM:LETTERS",
+        help="a tower to build, top block first (repeatable; default right:LAB and left:COT)",
+    )
+    parser.add_argument(
+        "--extra",
+        default="XY",
+        metavar="LETTERS",
+        help="blocks that belong to no tower (default XY)",
+    )
     parser.add_argument("--seed", type=int, default=1, help="layout and human seed")
-    parser.add_argument("--rate", type=float, default=0.15,
-                        help="human interventions per second (default 0.15)")
-    parser.add_argument("--interfere-until", type=float, default=30.0, metavar="SECONDS",
-                        help="the human stops after this time (default 30)")
-    parser.add_argument("--failure-rate", type=float, default=0.05,
-                        help="chance that an arm action fails (default 0.05)")
+    parser.add_argument(
+        "--rate", type=float, default=0.15, help="human interventions per second (default 0.15)"
+    )
+    parser.add_argument(
+        "--interfere-until",
+        type=float,
+        default=30.0,
+        metavar="SECONDS",
+        help="the human stops after this time (default 30)",
+    )
+    parser.add_argument(
+        "--failure-rate",
+        type=float,
+        default=0.05,
+        help="chance that an arm action fails (default 0.05)",
+    )
     parser.add_argument("--dt", type=float, default=0.25, help="cycle period, seconds")
     parser.add_argument("--until", type=float, default=600.0, help="give up after (s)")
-    parser.add_argument("--program", type=Path, default=DEFAULT_PROGRAM,
-                        help="TR program with makeTower(arm, blocks, table)")
+    parser.add_argument(
+        "--program",
+        type=Path,
+        default=DEFAULT_PROGRAM,
+        help="TR program with makeTower(arm, blocks, table)",
+    )
     parser.add_argument("--quiet", action="store_true", help="print the summary only")
     return parser
 
@@ -80,8 +101,10 @@ def main(argv: list[str]) -> int:
     """Runs the scenario; returns 0 when every tower was built."""
     args = _parser().parse_args(argv)
     try:
-        tasks = [parse_tower(text, i) for i, text in
-                 enumerate(args.tower or ["right:LAB", "left:COT"], start=1)]
+        tasks = [
+            parse_tower(text, i)
+            for i, text in enumerate(args.tower or ["right:LAB", "left:COT"], start=1)
+        ]
         blocks = [b for task in tasks if task.tower for b in task.tower[0]] + list(args.extra)
         if len(set(blocks)) != len(blocks) or not "".join(blocks).isalpha():
             raise ValueError("towers and --extra must use distinct capital letters")
@@ -92,15 +115,24 @@ def main(argv: list[str]) -> int:
     program = load_file(args.program)
     rng = random.Random(args.seed)
     world = SymbolicWorld(scattered_layout(blocks, rng), config, seed=args.seed)
-    human = Human(rate=args.rate, until=args.interfere_until, seed=args.seed,
-                  goals=[task.tower for task in tasks if task.tower])
-    initial = {table: [" ".join(pile) for pile in piles]
-               for table, piles in scattered_layout(blocks, random.Random(args.seed)).items()}
-    run = run_towers(program, world, tasks, human=human, dt=args.dt, until=args.until,
-                     check_scheduling=True)
+    human = Human(
+        rate=args.rate,
+        until=args.interfere_until,
+        seed=args.seed,
+        goals=[task.tower for task in tasks if task.tower],
+    )
+    initial = {
+        table: [" ".join(pile) for pile in piles]
+        for table, piles in scattered_layout(blocks, random.Random(args.seed)).items()
+    }
+    run = run_towers(
+        program, world, tasks, human=human, dt=args.dt, until=args.until, check_scheduling=True
+    )
     if not args.quiet:
-        print(f"program {args.program.name}; piles bottom-up: "
-              + "; ".join(f"{table}: {', '.join(piles)}" for table, piles in initial.items()))
+        print(
+            f"program {args.program.name}; piles bottom-up: "
+            + "; ".join(f"{table}: {', '.join(piles)}" for table, piles in initial.items())
+        )
         _print_timeline(run, tasks, human)
     _print_summary(run, tasks, human)
     return 0 if len(run.done) == len(tasks) and not run.errors and not run.violations else 1
@@ -129,8 +161,10 @@ def _print_summary(run: TowerRun, tasks: Sequence[LoopTask], human: Human) -> No
         blocks, table = task.tower or ((), "")
         print(f"  {task.name} {''.join(blocks):>8} on {table:<12} {status}")
     rate = run.cycles / run.wall if run.wall > 0 else float("inf")
-    print(f"  {run.cycles} TR cycles over {run.time:.2f} simulated s, {run.wall:.3f} s wall "
-          f"({rate:.0f} cycles/s); {len(human.log)} human interventions; "
-          f"{run.clashes} arm clashes over the shared table")
+    print(
+        f"  {run.cycles} TR cycles over {run.time:.2f} simulated s, {run.wall:.3f} s wall "
+        f"({rate:.0f} cycles/s); {len(human.log)} human interventions; "
+        f"{run.clashes} arm clashes over the shared table"
+    )
     for problem in run.errors + run.violations:
         print(f"  problem: {problem}")

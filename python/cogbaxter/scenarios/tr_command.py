@@ -22,23 +22,41 @@ from cogbaxter.world.symbolic import TABLES, Human, SymbolicWorld, WorldConfig
 
 def add_parser(commands: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     """Adds the ``tr`` command and its subcommands to the main command line."""
-    tr = commands.add_parser("tr", help="check or run TR (TeleoR) programs",
-                             description="Check or run TR (TeleoR) programs.")
+    tr = commands.add_parser(
+        "tr",
+        help="check or run TR (TeleoR) programs",
+        description="Check or run TR (TeleoR) programs.",
+    )
     sub = tr.add_subparsers(dest="tr_command", metavar="SUBCOMMAND", required=True)
     check = sub.add_parser("check", help="report every load-time error of a program")
     check.add_argument("program", metavar="PROGRAM", help="a TeleoR program file")
-    check.add_argument("--skip-unsupported", action="store_true",
-                       help="skip constructs outside the supported subset (with a warning)")
+    check.add_argument(
+        "--skip-unsupported",
+        action="store_true",
+        help="skip constructs outside the supported subset (with a warning)",
+    )
     run = sub.add_parser("run", help="run tasks of a program against a world")
     run.add_argument("program", metavar="PROGRAM", help="a TeleoR program file")
-    run.add_argument("--world", choices=["symbolic"], default="symbolic",
-                     help="the world to run against (only the symbolic blocks world)")
-    run.add_argument("--task", action="append", required=True, metavar="CALL",
-                     help="a task's procedure call, e.g. 'makeTower([a, b, c])' (repeatable)")
-    run.add_argument("--layout", metavar="TABLE:PILES;...",
-                     help="initial piles, bottom block first, piles separated by '/', e.g. "
-                          "'left_table:AB/C;shared_table:D' (default: the blocks named in "
-                          "the tasks, scattered at random)")
+    run.add_argument(
+        "--world",
+        choices=["symbolic"],
+        default="symbolic",
+        help="the world to run against (only the symbolic blocks world)",
+    )
+    run.add_argument(
+        "--task",
+        action="append",
+        required=True,
+        metavar="CALL",
+        help="a task's procedure call, e.g. 'makeTower([a, b, c])' (repeatable)",
+    )
+    run.add_argument(
+        "--layout",
+        metavar="TABLE:PILES;...",
+        help="initial piles, bottom block first, piles separated by '/', e.g. "
+        "'left_table:AB/C;shared_table:D' (default: the blocks named in "
+        "the tasks, scattered at random)",
+    )
     run.add_argument("--seed", type=int, default=0, help="layout and human seed")
     run.add_argument("--rate", type=float, default=0.0, help="human interventions per second")
     run.add_argument("--interfere-until", type=float, default=30.0, metavar="SECONDS")
@@ -93,21 +111,26 @@ def _run(args: argparse.Namespace) -> int:
     if args.layout:
         layout = parse_layout(args.layout)
     else:
-        blocks = sorted({atom_to_name(a) for call in args.task
-                         for a in re.findall(r"\b[a-z]\b", call)})
+        blocks = sorted(
+            {atom_to_name(a) for call in args.task for a in re.findall(r"\b[a-z]\b", call)}
+        )
         layout = scattered_layout(blocks, rng)
     world = SymbolicWorld(layout, WorldConfig(), seed=args.seed)
     human = Human(rate=args.rate, until=args.interfere_until, seed=args.seed)
     try:
-        run = run_towers(program, world, tasks, human=human, dt=args.dt, until=args.until,
-                         check_scheduling=True)
+        run = run_towers(
+            program, world, tasks, human=human, dt=args.dt, until=args.until, check_scheduling=True
+        )
     except ValueError as exc:
         raise CogbaxterError(str(exc)) from exc
     _print_run(tasks, run.timeline, run.done, run.errors + run.violations)
-    piles = [f"{table}: {'/'.join(_piles(world, table))}" for table in TABLES
-             if _piles(world, table)]
-    print(f"{run.cycles} cycles, {run.time:.2f} simulated s; final piles (bottom first): "
-          + "; ".join(piles))
+    piles = [
+        f"{table}: {'/'.join(_piles(world, table))}" for table in TABLES if _piles(world, table)
+    ]
+    print(
+        f"{run.cycles} cycles, {run.time:.2f} simulated s; final piles (bottom first): "
+        + "; ".join(piles)
+    )
     return 0 if len(run.done) == len(tasks) and not run.errors else 1
 
 
@@ -116,8 +139,12 @@ def _piles(world: SymbolicWorld, table: str) -> list[str]:
     return ["".join(reversed(world.pile(top))) for top in tops]
 
 
-def _print_run(tasks: Sequence[LoopTask], timeline: Sequence[TimelineEntry],
-               done: dict[str, float], problems: Sequence[str]) -> None:
+def _print_run(
+    tasks: Sequence[LoopTask],
+    timeline: Sequence[TimelineEntry],
+    done: dict[str, float],
+    problems: Sequence[str],
+) -> None:
     for task in tasks:
         print(f"{task.name}: {task.call}")
         for entry in timeline:

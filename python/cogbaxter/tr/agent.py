@@ -72,8 +72,10 @@ class TaskError:
 
     def __str__(self) -> str:
         facts = ", ".join(self.beliefs) if self.beliefs else "(none)"
-        return (f"task {self.task} ended at t={self.time:g}: {self.message} "
-                f"(in {format_term(self.call)}); beliefs: {facts}")
+        return (
+            f"task {self.task} ended at t={self.time:g}: {self.message} "
+            f"(in {format_term(self.call)}); beliefs: {facts}"
+        )
 
 
 @dataclass(frozen=True)
@@ -166,9 +168,19 @@ class TaskState:
 
     def copy(self) -> TaskState:
         """A copy (frames and terms are immutable and shared)."""
-        return TaskState(self.name, self.call, self.started, self.stack, self.statuses,
-                         self.actions, self.timeout, self.deps, self.seen_epochs, self.stale,
-                         self.version)
+        return TaskState(
+            self.name,
+            self.call,
+            self.started,
+            self.stack,
+            self.statuses,
+            self.actions,
+            self.timeout,
+            self.deps,
+            self.seen_epochs,
+            self.stale,
+            self.version,
+        )
 
 
 @dataclass
@@ -191,10 +203,18 @@ class AgentState:
     def copy(self) -> AgentState:
         """An independent copy."""
         return AgentState(
-            self.beliefs.copy(), {name: task.copy() for name, task in self.tasks.items()},
-            self.queue.copy(), list(self.starts), list(self.kills), dict(self.told),
-            list(self.errors), self.time, self.task_epoch, self.names_used,
-            self.beliefs_changed, dict(self.memo),
+            self.beliefs.copy(),
+            {name: task.copy() for name, task in self.tasks.items()},
+            self.queue.copy(),
+            list(self.starts),
+            list(self.kills),
+            dict(self.told),
+            list(self.errors),
+            self.time,
+            self.task_epoch,
+            self.names_used,
+            self.beliefs_changed,
+            dict(self.memo),
         )
 
 
@@ -215,8 +235,7 @@ class _SchedulerView:
         return self.agent.state.queue.queued()
 
     def can_run(self, task: str, resources: tuple[Term, ...]) -> bool:
-        return self.agent.state.queue.can_run(task, resources, self.visited,
-                                              self.agent.overlap)
+        return self.agent.state.queue.can_run(task, resources, self.visited, self.agent.overlap)
 
     def release(self, task: str) -> None:
         self.agent.state.queue.release(task)
@@ -235,19 +254,26 @@ class Agent:
             implementation does. Both give the same actions.
     """
 
-    def __init__(self, program: Program, clock: Callable[[], float] | None = None,
-                 state: AgentState | None = None, incremental: bool = True) -> None:
+    def __init__(
+        self,
+        program: Program,
+        clock: Callable[[], float] | None = None,
+        state: AgentState | None = None,
+        incremental: bool = True,
+    ) -> None:
         self.program = program
         self.clock = clock
         self.incremental = incremental
         self._versions: dict[str, int] = {}
         self.state = state if state is not None else AgentState(program.new_beliefs())
         self._percept_ids = frozenset(
-            number for key, number in program.machine.relation_ids.items()
+            number
+            for key, number in program.machine.relation_ids.items()
             if program.symbols.relations[key].kind == "percept"
         )
-        self._overlap = program.relation(OVERLAP_HOOK) if OVERLAP_HOOK in (
-            program.symbols.rules) else None
+        self._overlap = (
+            program.relation(OVERLAP_HOOK) if OVERLAP_HOOK in (program.symbols.rules) else None
+        )
 
     # -- tasks ----------------------------------------------------------------------------
 
@@ -272,12 +298,15 @@ class Agent:
         if info is None:
             raise ValueError(f"{key[0]}/{key[1]} is not a TR procedure of the program")
         if program.has_atomic and info.kind != "tel_start":
-            raise ValueError(f"{key[0]}/{key[1]} is not declared tel_start: with tel_atomic "
-                             "procedures, only tel_start procedures start tasks")
+            raise ValueError(
+                f"{key[0]}/{key[1]} is not declared tel_start: with tel_atomic "
+                "procedures, only tel_start procedures start tasks"
+            )
         for position, (arg, kind) in enumerate(zip(term[1:], info.types, strict=True), 1):
             if not kind.contains(arg):
-                raise ValueError(f"argument {position} of {format_term(term)} is not of "
-                                 f"type {kind}")
+                raise ValueError(
+                    f"argument {position} of {format_term(term)} is not of type {kind}"
+                )
         state = self.state
         taken = set(state.tasks) | {n for n, _ in state.starts}
         if name is None:
@@ -331,17 +360,23 @@ class Agent:
         for percept in percepts:
             relation, fact = program.fact(percept)
             if relation not in self._percept_ids:
-                raise ValueError(f"{format_term(program.fact_term(relation, fact))} is a dyn "
-                                 "fact, not a percept")
+                raise ValueError(
+                    f"{format_term(program.fact_term(relation, fact))} is a dyn fact, not a percept"
+                )
             wanted[(relation, fact)] = None
         beliefs = self.state.beliefs
-        forgets = [(relation, fact) for relation in sorted(self._percept_ids)
-                   for fact in beliefs.facts(relation) if (relation, fact) not in wanted]
+        forgets = [
+            (relation, fact)
+            for relation in sorted(self._percept_ids)
+            for fact in beliefs.facts(relation)
+            if (relation, fact) not in wanted
+        ]
         remembers = [entry for entry in wanted if not beliefs.contains(*entry)]
         return self._change(forgets, remembers, front=True)
 
-    def update_percepts(self, add: Iterable[Term | str] = (),
-                        remove: Iterable[Term | str] = ()) -> int:
+    def update_percepts(
+        self, add: Iterable[Term | str] = (), remove: Iterable[Term | str] = ()
+    ) -> int:
         """Changes some percepts (TeleoR's ``updates`` convention): forget, then add.
 
         Returns:
@@ -352,8 +387,9 @@ class Agent:
         remembers = [program.fact(p) for p in add]
         for relation, fact in forgets + remembers:
             if relation not in self._percept_ids:
-                raise ValueError(f"{format_term(program.fact_term(relation, fact))} is not a "
-                                 "percept")
+                raise ValueError(
+                    f"{format_term(program.fact_term(relation, fact))} is not a percept"
+                )
         return self._change(forgets, remembers, front=True)
 
     def remember(self, facts: Iterable[Term | str]) -> int:
@@ -367,11 +403,13 @@ class Agent:
     def beliefs(self) -> list[Term]:
         """Every fact in the belief store, relation by relation, in query order."""
         program = self.program
-        return [program.fact_term(relation, fact)
-                for relation, fact in self.state.beliefs.all_facts()]
+        return [
+            program.fact_term(relation, fact) for relation, fact in self.state.beliefs.all_facts()
+        ]
 
-    def _change(self, forgets: list[tuple[int, Fact]], remembers: list[tuple[int, Fact]],
-                front: bool) -> int:
+    def _change(
+        self, forgets: list[tuple[int, Fact]], remembers: list[tuple[int, Fact]], front: bool
+    ) -> int:
         beliefs = self.state.beliefs
         changes = [entry for entry in forgets if beliefs.remove(*entry)]
         changes += [entry for entry in remembers if beliefs.add(*entry, front=front)]
@@ -423,13 +461,16 @@ class Agent:
             self._apply_updates(updates)
             if state.beliefs_changed:
                 if rounds >= _MAX_ROUNDS:
-                    raise EvalError(f"++ updates changed the beliefs in {rounds} rounds in a "
-                                    "row", ("update_loop",))
+                    raise EvalError(
+                        f"++ updates changed the beliefs in {rounds} rounds in a row",
+                        ("update_loop",),
+                    )
                 trigger = "beliefs"
             else:
                 trigger = None
-        rechained = frozenset(name for name, task in state.tasks.items()
-                              if versions.get(name) != task.version)
+        rechained = frozenset(
+            name for name, task in state.tasks.items() if versions.get(name) != task.version
+        )
         return self._report(now, tuple(state.errors[errors_before:]), rounds, rechained)
 
     def _admit_and_kill(self, now: float) -> str | None:
@@ -511,8 +552,16 @@ class Agent:
             return isinstance(task.stack[-1], WaitFrame) or self.state.queue.pending(task.name)
         return False
 
-    def _visit(self, name: str, now: float, view: _SchedulerView, *, updates: list[Update],
-               cascade: list[bool], retry: bool = False) -> None:
+    def _visit(
+        self,
+        name: str,
+        now: float,
+        view: _SchedulerView,
+        *,
+        updates: list[Update],
+        cascade: list[bool],
+        retry: bool = False,
+    ) -> None:
         state = self.state
         task = state.tasks[name]
         if not retry and not self._due(task, now, cascade[0]):
@@ -529,9 +578,15 @@ class Agent:
             return now
 
         machine.bind(state.beliefs.relations, deps.add, now_function, view, state.memo)
-        evaluation = Evaluation(program.procedures, resources_of=self._resources_of,
-                                guard_resources=program.has_atomic, task=name, now=now,
-                                scheduler=view, updates=updates)
+        evaluation = Evaluation(
+            program.procedures,
+            resources_of=self._resources_of,
+            guard_resources=program.has_atomic,
+            task=name,
+            now=now,
+            scheduler=view,
+            updates=updates,
+        )
         try:
             if retry:
                 change = evaluation.retry_wait(task.stack)
@@ -665,8 +720,9 @@ class Agent:
             beliefs.refresh()
             self._note_changes(changes)
 
-    def _report(self, now: float, errors: tuple[TaskError, ...], rounds: int,
-                rechained: frozenset[str]) -> Reaction:
+    def _report(
+        self, now: float, errors: tuple[TaskError, ...], rounds: int, rechained: frozenset[str]
+    ) -> Reaction:
         state = self.state
         before = frozenset(a for actions in state.told.values() for a in actions)
         actions = {name: task.actions for name, task in state.tasks.items()}
@@ -674,8 +730,16 @@ class Agent:
         changed |= {name for name in state.told if name not in actions}
         state.told = dict(actions)
         after = frozenset(a for acts in actions.values() for a in acts)
-        return Reaction(now, actions, frozenset(changed), rechained, after - before,
-                        before - after, errors, rounds)
+        return Reaction(
+            now,
+            actions,
+            frozenset(changed),
+            rechained,
+            after - before,
+            before - after,
+            errors,
+            rounds,
+        )
 
     # -- reading --------------------------------------------------------------------------
 
@@ -726,8 +790,16 @@ class Agent:
             if isinstance(frame, TimedFrame):
                 if firings:
                     previous = firings.pop()
-                    firings.append(Firing(previous.call, previous.rule, previous.status,
-                                          previous.line, previous.text, frame.step + 1))
+                    firings.append(
+                        Firing(
+                            previous.call,
+                            previous.rule,
+                            previous.status,
+                            previous.line,
+                            previous.text,
+                            frame.step + 1,
+                        )
+                    )
                 continue
             assert isinstance(frame, RuleFrame)
             firings.append(Firing(frame.call, code.number, status, code.line, code.text))
@@ -742,8 +814,13 @@ class Agent:
         """
         ensure_recursion_limit()
         machine = self.program.machine
-        machine.bind(self.state.beliefs.relations, set().add,
-                     lambda: self.state.time or 0.0, _SchedulerView(self, []), self.state.memo)
+        machine.bind(
+            self.state.beliefs.relations,
+            set().add,
+            lambda: self.state.time or 0.0,
+            _SchedulerView(self, []),
+            self.state.memo,
+        )
         names, rows = self.program.solutions(text)
         return [dict(zip(names, row, strict=True)) for row in rows]
 
@@ -765,14 +842,18 @@ def _touches(deps: frozenset[Any] | set[Any], changes: list[tuple[int, Fact]]) -
         masks = _MASKS.get(arity)
         if masks is None:
             for dep in deps:
-                if dep[0] == relation and len(dep) == arity + 1 and all(
-                    d is None or d == v for d, v in zip(dep[1:], fact, strict=True)
+                if (
+                    dep[0] == relation
+                    and len(dep) == arity + 1
+                    and all(d is None or d == v for d, v in zip(dep[1:], fact, strict=True))
                 ):
                     return True
             continue
         for mask in masks:
-            key = (relation, *[None if hidden else value
-                               for hidden, value in zip(mask, fact, strict=True)])
+            key = (
+                relation,
+                *[None if hidden else value for hidden, value in zip(mask, fact, strict=True)],
+            )
             if key in deps:
                 return True
     return False

@@ -58,8 +58,9 @@ class RelationFacts:
         for fact in ordered:
             for position, value in enumerate(fact):
                 index[position].setdefault(value, []).append(fact)
-        self.index = [{value: tuple(facts) for value, facts in by_value.items()}
-                      for by_value in index]
+        self.index = [
+            {value: tuple(facts) for value, facts in by_value.items()} for by_value in index
+        ]
         self.stale = False
 
 

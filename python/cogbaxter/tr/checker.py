@@ -91,8 +91,9 @@ def rule_action_exprs(rule: t.TRRule) -> list[t.Expr]:
 class Checker:
     """Runs every check over a program's symbol table; errors go to ``symbols.errors``."""
 
-    def __init__(self, symbols: Symbols, source: str | None = None,
-                 text: str | None = None) -> None:
+    def __init__(
+        self, symbols: Symbols, source: str | None = None, text: str | None = None
+    ) -> None:
         self.symbols = symbols
         self.source = symbols.source if source is None else source
         self.text = symbols.text if text is None else text
@@ -126,12 +127,14 @@ class Checker:
         symbols = self.symbols
         for key, procedure in symbols.definitions.items():
             if key not in symbols.procedures:
-                self.error(self._missing("procedure", key, "a tel, tel_start or tel_atomic"),
-                           procedure.pos)
+                self.error(
+                    self._missing("procedure", key, "a tel, tel_start or tel_atomic"), procedure.pos
+                )
         for key, info in symbols.procedures.items():
             if key not in symbols.definitions:
-                self.error(f"procedure {key[0]}/{key[1]} is declared but has no definition",
-                           info.pos)
+                self.error(
+                    f"procedure {key[0]}/{key[1]} is declared but has no definition", info.pos
+                )
         for key, rules in symbols.rules.items():
             info = symbols.relations.get(key)
             if key == OVERLAP_HOOK or key in symbols.prelude_keys:
@@ -139,29 +142,31 @@ class Checker:
             if info is None:
                 self.error(self._missing("relation", key, "a rel"), rules[0].pos)
             elif info.builtin:
-                self.error(f"{key[0]}/{key[1]} is built in and cannot be redefined",
-                           rules[0].pos)
+                self.error(f"{key[0]}/{key[1]} is built in and cannot be redefined", rules[0].pos)
             elif info.kind == "percept":
-                self.error(f"{key[0]}/{key[1]} is a percept: its facts come from the robot, "
-                           "not from rules", rules[0].pos)
+                self.error(
+                    f"{key[0]}/{key[1]} is a percept: its facts come from the robot, "
+                    "not from rules",
+                    rules[0].pos,
+                )
             elif info.kind == "dyn":
                 for rule in rules:
                     if rule.commit is not None or rule.body is not None:
-                        self.error(f"dyn relation {key[0]}/{key[1]} can only have facts",
-                                   rule.pos)
+                        self.error(f"dyn relation {key[0]}/{key[1]} can only have facts", rule.pos)
         for key, rules in symbols.function_rules.items():
             if key not in symbols.functions:
                 self.error(self._missing("function", key, "a fun"), rules[0].pos)
         for key, info in symbols.functions.items():
             if not info.builtin and key not in symbols.function_rules:
-                self.error(f"function {key[0]}/{key[1]} is declared but has no rules",
-                           info.pos)
+                self.error(f"function {key[0]}/{key[1]} is declared but has no rules", info.pos)
 
     def _missing(self, what: str, key: Key, declaration: str) -> str:
         others = [a for a in self.symbols.arities(key[0]) if a != key[1]]
         if others:
-            return (f"{what} {key[0]}/{key[1]} has no {declaration} declaration "
-                    f"({key[0]} is declared with {self._arity_text(others)})")
+            return (
+                f"{what} {key[0]}/{key[1]} has no {declaration} declaration "
+                f"({key[0]} is declared with {self._arity_text(others)})"
+            )
         return f"{what} {key[0]}/{key[1]} has no {declaration} declaration"
 
     @staticmethod
@@ -171,9 +176,12 @@ class Checker:
     def _undefined(self, what: str, name: str, arity: int, pos: int) -> None:
         others = [a for a in self.symbols.arities(name) if a != arity]
         if others:
-            self.error(f"arity mismatch: {name} is used with {arity} argument"
-                       f"{'s' if arity != 1 else ''} but declared with "
-                       f"{self._arity_text(others)}", pos)
+            self.error(
+                f"arity mismatch: {name} is used with {arity} argument"
+                f"{'s' if arity != 1 else ''} but declared with "
+                f"{self._arity_text(others)}",
+                pos,
+            )
         else:
             self.error(f"undefined {what} {name}/{arity}", pos)
 
@@ -207,8 +215,11 @@ class Checker:
         self.expr(rule.value, bound, "the function's value")
         for var in expr_vars(rule.value):
             if var.name not in bound:
-                self.error(f"variable {var.name} in the value of {key[0]}/{key[1]} is not "
-                           "bound by the head or the '::' guard", var.pos)
+                self.error(
+                    f"variable {var.name} in the value of {key[0]}/{key[1]} is not "
+                    "bound by the head or the '::' guard",
+                    var.pos,
+                )
                 bound.add(var.name)
 
     def check_procedure(self, procedure: t.Procedure) -> None:
@@ -217,8 +228,10 @@ class Checker:
         params: set[str] = set()
         for arg in head.args:
             if not isinstance(arg, t.Var) or arg.anonymous or arg.name in params:
-                self.error(f"the parameters of procedure {key[0]} must be distinct named "
-                           "variables", getattr(arg, "pos", head.pos))
+                self.error(
+                    f"the parameters of procedure {key[0]} must be distinct named variables",
+                    getattr(arg, "pos", head.pos),
+                )
                 continue
             params.add(arg.name)
         info = self.symbols.procedures[key]
@@ -226,8 +239,10 @@ class Checker:
             self.check_tr_rule(rule, number, params, key)
         first = procedure.rules[0]
         if info.atomic and (first.actions or first.timed is not None):
-            self.error(f"the first rule of tel_atomic procedure {key[0]} must be its goal, "
-                       "with action ()", first.pos)
+            self.error(
+                f"the first rule of tel_atomic procedure {key[0]} must be its goal, with action ()",
+                first.pos,
+            )
 
     def check_tr_rule(self, rule: t.TRRule, number: int, params: set[str], owner: Key) -> None:
         bound = self.goal(rule.guard, set(params))
@@ -248,20 +263,23 @@ class Checker:
                 if isinstance(action, t.Compound) and (
                     (action.name, len(action.args)) in self.symbols.procedures
                 ):
-                    self.error("a procedure call must be the only action of its rule",
-                               action.pos)
+                    self.error("a procedure call must be the only action of its rule", action.pos)
         for update in rule.updates:
             self.update(update, bound, number)
 
     def action(self, action: t.Expr, bound: set[str], number: int) -> None:
         if isinstance(action, t.Var):
-            self.error("an action given by a variable is not supported; write the action "
-                       "or procedure call", action.pos)
+            self.error(
+                "an action given by a variable is not supported; write the action "
+                "or procedure call",
+                action.pos,
+            )
             return
         if not isinstance(action, t.Compound):
             name = getattr(action, "name", "?")
-            self.error(f"an action must be a compound term such as {name}()",
-                       getattr(action, "pos", 0))
+            self.error(
+                f"an action must be a compound term such as {name}()", getattr(action, "pos", 0)
+            )
             return
         key = (action.name, len(action.args))
         symbols = self.symbols
@@ -277,26 +295,36 @@ class Checker:
             self.expr(arg, bound, f"an argument of {key[0]}")
             for var in expr_vars(arg):
                 if var.name not in bound:
-                    self.error(f"variable {var.name} in action {key[0]} of rule {number} is "
-                               "not bound by the guard or the procedure's arguments", var.pos)
+                    self.error(
+                        f"variable {var.name} in action {key[0]} of rule {number} is "
+                        "not bound by the guard or the procedure's arguments",
+                        var.pos,
+                    )
                     bound.add(var.name)
 
     def update(self, update: t.Update, bound: set[str], number: int) -> None:
         for position, arg in enumerate(update.args):
             if not isinstance(arg, t.ListExpr) or arg.tail is not None:
-                self.error(f"{update.kind} needs a list of facts such as [f(a)]",
-                           getattr(arg, "pos", update.pos))
+                self.error(
+                    f"{update.kind} needs a list of facts such as [f(a)]",
+                    getattr(arg, "pos", update.pos),
+                )
                 continue
             for item in arg.items:
                 if not isinstance(item, t.Compound):
-                    self.error(f"{update.kind} needs facts of dyn relations",
-                               getattr(item, "pos", update.pos))
+                    self.error(
+                        f"{update.kind} needs facts of dyn relations",
+                        getattr(item, "pos", update.pos),
+                    )
                     continue
                 key = (item.name, len(item.args))
                 info = self.symbols.relations.get(key)
                 if info is None or info.kind not in ("dyn", "percept"):
-                    self.error(f"{item.name}/{len(item.args)} is not a dyn relation, so it "
-                               f"cannot be used in {update.kind}", item.pos)
+                    self.error(
+                        f"{item.name}/{len(item.args)} is not a dyn relation, so it "
+                        f"cannot be used in {update.kind}",
+                        item.pos,
+                    )
                     continue
                 self.check_constants(item.args, info.types, f"{key[0]}/{key[1]}")
                 forgetting = update.kind == "forget" or (
@@ -308,8 +336,11 @@ class Checker:
                         continue
                     for var in expr_vars(sub):
                         if var.name not in bound:
-                            self.error(f"variable {var.name} remembered by rule {number} is "
-                                       "not bound by the guard", var.pos)
+                            self.error(
+                                f"variable {var.name} remembered by rule {number} is "
+                                "not bound by the guard",
+                                var.pos,
+                            )
                             bound.add(var.name)
 
     # -- conditions -----------------------------------------------------------------------
@@ -378,8 +409,7 @@ class Checker:
             if key in symbols.functions:
                 self.error(f"{key[0]}/{key[1]} is a function, not a relation", goal.pos)
             elif key in symbols.procedures or key in symbols.actions:
-                self.error(f"{key[0]}/{key[1]} is an action or procedure, not a relation",
-                           goal.pos)
+                self.error(f"{key[0]}/{key[1]} is an action or procedure, not a relation", goal.pos)
             else:
                 self._undefined("relation", key[0], key[1], goal.pos)
             return bound | {v.name for arg in goal.args for v in expr_vars(arg)}
@@ -387,9 +417,11 @@ class Checker:
             self.expr(arg, bound, f"an argument of {goal.name}")
         self.check_constants(goal.args, info.types, f"{key[0]}/{key[1]}")
         arg_vars = [{v.name for v in expr_vars(arg)} for arg in goal.args]
-        usable = [m for m in info.modes
-                  if all(mode != "!" or names <= bound
-                         for mode, names in zip(m, arg_vars, strict=False))]
+        usable = [
+            m
+            for m in info.modes
+            if all(mode != "!" or names <= bound for mode, names in zip(m, arg_vars, strict=False))
+        ]
         if not usable:
             modes = info.modes[0]
             for position, (arg, mode, names) in enumerate(
@@ -397,9 +429,11 @@ class Checker:
             ):
                 missing = sorted(names - bound)
                 if mode == "!" and missing:
-                    self.error(f"argument {position} of {goal.name} must be bound (mode !), "
-                               f"but {', '.join(missing)} is not bound here",
-                               getattr(arg, "pos", goal.pos))
+                    self.error(
+                        f"argument {position} of {goal.name} must be bound (mode !), "
+                        f"but {', '.join(missing)} is not bound here",
+                        getattr(arg, "pos", goal.pos),
+                    )
         result = set(bound)
         for names in arg_vars:
             result |= names
@@ -456,8 +490,10 @@ class Checker:
             self.expr(expr.template, inner, "the list comprehension")
             for var in expr_vars(expr.template):
                 if var.name not in inner:
-                    self.error(f"variable {var.name} of the comprehension is not bound by "
-                               "its condition", var.pos)
+                    self.error(
+                        f"variable {var.name} of the comprehension is not bound by its condition",
+                        var.pos,
+                    )
 
     def check_data(self, exprs: Iterable[t.Expr]) -> None:
         """Patterns (rule heads, =? parts) may not contain function calls."""
@@ -465,10 +501,12 @@ class Checker:
             if isinstance(expr, t.Compound):
                 key = (expr.name, len(expr.args))
                 if key in self.symbols.functions:
-                    self.error(f"function call {expr.name}(...) is not allowed in a pattern",
-                               expr.pos)
+                    self.error(
+                        f"function call {expr.name}(...) is not allowed in a pattern", expr.pos
+                    )
                 elif key not in self.symbols.constructors and not (
-                    key in self.symbols.procedures or key in self.symbols.actions
+                    key in self.symbols.procedures
+                    or key in self.symbols.actions
                     or key in self.symbols.relations
                 ):
                     self._undefined("constructor", key[0], key[1], expr.pos)
@@ -501,11 +539,15 @@ class Checker:
         if isinstance(arg, t.Atom | t.Num | t.Str):
             value = constant_value(arg)
             if not kind.contains(value):
-                shown = arg.name if isinstance(arg, t.Atom) else (
-                    repr(arg.value) if isinstance(arg, t.Num) else f'"{arg.value}"'
+                shown = (
+                    arg.name
+                    if isinstance(arg, t.Atom)
+                    else (repr(arg.value) if isinstance(arg, t.Num) else f'"{arg.value}"')
                 )
-                self.error(f"constant {shown} is not of type {kind} (argument {position} of "
-                           f"{what})", arg.pos)
+                self.error(
+                    f"constant {shown} is not of type {kind} (argument {position} of {what})",
+                    arg.pos,
+                )
         elif isinstance(arg, t.ListExpr):
             resolved = kind
             while hasattr(resolved, "resolve"):
@@ -520,8 +562,10 @@ class Checker:
         symbols = self.symbols
         if symbols.resource_type is not None and not symbols.has_atomic:
             definition = symbols.types.defs["resource"]
-            self.error("resources are declared (def resource) but no procedure is tel_atomic",
-                       definition.pos)
+            self.error(
+                "resources are declared (def resource) but no procedure is tel_atomic",
+                definition.pos,
+            )
             return
         if symbols.resource_type is None:
             return

@@ -54,8 +54,16 @@ from cogbaxter.tr.terms import (
 )
 from cogbaxter.tr.types import AnyType, Builtin, EnumType, RangeType, Type
 
-_PY_COMPARE = {"<": "<", "=<": "<=", ">": ">", ">=": ">=",
-               "@<": "<", "@=<": "<=", "@>": ">", "@>=": ">="}
+_PY_COMPARE = {
+    "<": "<",
+    "=<": "<=",
+    ">": ">",
+    ">=": ">=",
+    "@<": "<",
+    "@=<": "<=",
+    "@>": ">",
+    "@>=": ">=",
+}
 
 
 class CompileError(Exception):
@@ -87,8 +95,13 @@ class _Code:
     def bind_fast_locals(self, def_line: int) -> None:
         """Turns the constants and helpers the function starting at ``def_line`` uses into
         default arguments, which CPython reads as fast locals instead of dict lookups."""
-        used = sorted({match.group(1) for line in self.lines[def_line + 1:]
-                       for match in _FIXED_NAMES.finditer(line)})
+        used = sorted(
+            {
+                match.group(1)
+                for line in self.lines[def_line + 1 :]
+                for match in _FIXED_NAMES.finditer(line)
+            }
+        )
         if not used:
             return
         header = self.lines[def_line]
@@ -361,8 +374,7 @@ class Compiler:
         args = [f"a{i}" for i in range(arity)]
         info = self.symbols.relations.get(key)
         types = info.types if info is not None else ()
-        compound = [(_may_be_compound(types[i]) if i < len(types) else True)
-                    for i in range(arity)]
+        compound = [(_may_be_compound(types[i]) if i < len(types) else True) for i in range(arity)]
         start = len(code.lines)
         code.emit(f"def {name}({', '.join([*args, 'k'])}):")
         with code.indent():
@@ -379,15 +391,21 @@ class Compiler:
                 code.deref_into(arg, arg)
             for i, arg in enumerate(args):
                 code.emit(f"u{i} = type({arg}) is list")
-            slow = [f"type({arg}) is tuple or type({arg}) is float"
-                    for i, arg in enumerate(args) if compound[i]]
+            slow = [
+                f"type({arg}) is tuple or type({arg}) is float"
+                for i, arg in enumerate(args)
+                if compound[i]
+            ]
             if dynamic:
                 parts = [f"None if u{i} else {arg}" for i, arg in enumerate(args)]
                 if slow:
                     code.emit(f"if {' or '.join(slow)}:")
                     with code.indent():
-                        keys = [f"None if u{i} or type({arg}) is tuple and not IS_GROUND({arg})"
-                                f" else {arg}" for i, arg in enumerate(args)]
+                        keys = [
+                            f"None if u{i} or type({arg}) is tuple and not IS_GROUND({arg})"
+                            f" else {arg}"
+                            for i, arg in enumerate(args)
+                        ]
                         code.emit(f"DA(({self.machine.relation_ids[key]}, {', '.join(keys)}))")
                         code.emit(f"return GENERIC(rf, ({', '.join(args)},), k)")
                 code.emit(f"DA(({self.machine.relation_ids[key]}, {', '.join(parts)}))")
@@ -471,9 +489,13 @@ class Compiler:
             return False
         return all(self._inline(goal) for goal in body[:-1])
 
-    def _dispatch(self, rules: list[Any], params: list[str],
-                  clause: Callable[[Any, _Ctx, tuple[str, int] | None], None],
-                  exhausted: str = "return None") -> None:
+    def _dispatch(
+        self,
+        rules: list[Any],
+        params: list[str],
+        clause: Callable[[Any, _Ctx, tuple[str, int] | None], None],
+        exhausted: str = "return None",
+    ) -> None:
         """First-argument indexing, then the chain of clauses that may match.
 
         ``exhausted`` runs when no clause applies (functions raise instead of failing).
@@ -507,8 +529,11 @@ class Compiler:
                     keyword = "if" if index == 0 else "elif"
                     code.emit(f"{keyword} {self._functor_test('_f', '_n', functor_name, arity)}:")
                     with code.indent():
-                        chosen = [rule for rule, k in zip(rules, keys, strict=True)
-                                  if k is None or k == ("f", functor_name, arity)]
+                        chosen = [
+                            rule
+                            for rule, k in zip(rules, keys, strict=True)
+                            if k is None or k == ("f", functor_name, arity)
+                        ]
                         chain(chosen, (functor_name, arity))
                 code.emit("else:")
                 with code.indent():
@@ -523,8 +548,11 @@ class Compiler:
                         check += f" and type(a0) is {kind.__name__}"
                     code.emit(f"{keyword} {check}:")
                     with code.indent():
-                        chosen = [rule for rule, k in zip(rules, keys, strict=True)
-                                  if k is None or k == ("c", kind, value)]
+                        chosen = [
+                            rule
+                            for rule, k in zip(rules, keys, strict=True)
+                            if k is None or k == ("c", kind, value)
+                        ]
                         chain(chosen, ("$constant", 0))
                 code.emit("else:")
                 with code.indent():
@@ -534,9 +562,13 @@ class Compiler:
             with code.indent():
                 chain(generic, None)
 
-    def _chain(self, rules: list[Any], known: tuple[str, int] | None,
-               clause: Callable[[Any, _Ctx, tuple[str, int] | None], None],
-               exhausted: str) -> None:
+    def _chain(
+        self,
+        rules: list[Any],
+        known: tuple[str, int] | None,
+        clause: Callable[[Any, _Ctx, tuple[str, int] | None], None],
+        exhausted: str,
+    ) -> None:
         code = self.code
         if not rules:
             code.emit(exhausted)
@@ -564,8 +596,14 @@ class Compiler:
             ctx = _Ctx("return None", True, ctx.toplevel and ctx.tail)
         self.goals(goals, env, "k", ctx)
 
-    def _match_head(self, args: tuple[t.Expr, ...], env: _Env, fail: str,
-                    known: tuple[str, int] | None, build: bool) -> None:
+    def _match_head(
+        self,
+        args: tuple[t.Expr, ...],
+        env: _Env,
+        fail: str,
+        known: tuple[str, int] | None,
+        build: bool,
+    ) -> None:
         for index, pattern in enumerate(args):
             source = f"a{index}"
             if index == 0 and known is not None:
@@ -573,8 +611,7 @@ class Compiler:
             else:
                 self.match(source, pattern, env, fail, build)
 
-    def _match_known(self, source: str, pattern: t.Expr, env: _Env, fail: str,
-                     build: bool) -> None:
+    def _match_known(self, source: str, pattern: t.Expr, env: _Env, fail: str, build: bool) -> None:
         """Matches the first argument, whose functor (or constant) the dispatch checked."""
         if isinstance(pattern, t.Atom | t.Num | t.Str):
             return
@@ -595,8 +632,9 @@ class Compiler:
             return f"{head} is CONS"
         return f"{head} is {self.const(atom(name))} and {length} == {arity + 1}"
 
-    def _match_element(self, element: str, pattern: t.Expr, env: _Env, fail: str,
-                       build: bool) -> None:
+    def _match_element(
+        self, element: str, pattern: t.Expr, env: _Env, fail: str, build: bool
+    ) -> None:
         """Matches ``element`` (an expression such as ``s[1]``) against ``pattern``."""
         if isinstance(pattern, t.Var) and (pattern.anonymous or not env.seen(pattern.name)):
             if not pattern.anonymous:
@@ -659,13 +697,16 @@ class Compiler:
         with code.indent():
             code.emit("_fm = len(TR)")
             args = f"({', '.join(params)},)" if params else "()"
-            self._dispatch(rules, params, self._function_clause,
-                           exhausted=f"raise nomatch({self.const(key[0])}, {args})")
+            self._dispatch(
+                rules,
+                params,
+                self._function_clause,
+                exhausted=f"raise nomatch({self.const(key[0])}, {args})",
+            )
         code.bind_fast_locals(start)
         code.emit("")
 
-    def _function_clause(self, rule: t.FunRule, ctx: _Ctx,
-                         known: tuple[str, int] | None) -> None:
+    def _function_clause(self, rule: t.FunRule, ctx: _Ctx, known: tuple[str, int] | None) -> None:
         code = self.code
         env = _Env(code)
         fail = ctx.fail
@@ -726,8 +767,13 @@ class Compiler:
         function, args = self._call_parts(goal, env)
         if not rest:
             key = (goal.name, len(goal.args))
-            if (ctx.toplevel and ctx.tail and self.tco_allowed and cont == "k"
-                    and key == self.current_key):
+            if (
+                ctx.toplevel
+                and ctx.tail
+                and self.tco_allowed
+                and cont == "k"
+                and key == self.current_key
+            ):
                 params = [f"a{i}" for i in range(len(args))]
                 if params:
                     code.emit(f"{', '.join(params)} = {', '.join(args)}")
@@ -757,16 +803,20 @@ class Compiler:
             return [t.Call("in", (goal.left, goal.right), goal.pos)]
         return [goal]
 
-    def list_split(self, goal: t.ListSplit, rest: list[t.Goal], env: _Env, cont: str,
-                   ctx: _Ctx) -> None:
+    def list_split(
+        self, goal: t.ListSplit, rest: list[t.Goal], env: _Env, cont: str, ctx: _Ctx
+    ) -> None:
         """``L =? P1 :: C1 <>? P2 ...``: the split points of the ground list are enumerated
         natively (``N_split``), in the order nested ``append`` calls would give; each split's
         parts are matched against the patterns and the conditions tested in turn."""
         code = self.code
         subject = self.term(goal.subject, env)
         fixed = tuple(
-            len(pattern.items) if isinstance(pattern, t.ListExpr) and pattern.tail is None
-            else -1 if isinstance(pattern, t.Var) and pattern.anonymous else None
+            len(pattern.items)
+            if isinstance(pattern, t.ListExpr) and pattern.tail is None
+            else -1
+            if isinstance(pattern, t.Var) and pattern.anonymous
+            else None
             for pattern, _ in goal.parts
         )
         names = [code.fresh("_p") for _ in goal.parts]
@@ -816,8 +866,11 @@ class Compiler:
                 code.emit(fail)
             return
         if isinstance(goal, t.Forall):
-            inner = t.Not((), t.Conj((goal.antecedent, t.Not((), goal.consequent, goal.pos)),
-                                     goal.pos), goal.pos)
+            inner = t.Not(
+                (),
+                t.Conj((goal.antecedent, t.Not((), goal.consequent, goal.pos)), goal.pos),
+                goal.pos,
+            )
             self.inline(inner, env, fail)
             return
         assert isinstance(goal, t.Not)
@@ -946,8 +999,9 @@ class Compiler:
                 code.emit(fail)
             env.assigned |= after_build
             return
-        raise CompileError("this expression cannot be used as a pattern",
-                           getattr(pattern, "pos", 0))
+        raise CompileError(
+            "this expression cannot be used as a pattern", getattr(pattern, "pos", 0)
+        )
 
     # -- terms and values -----------------------------------------------------------------
 
@@ -1011,8 +1065,9 @@ class Compiler:
     def comprehension(self, expr: t.Comprehension, env: _Env) -> str:
         code = self.code
         goals = flatten(expr.condition)
-        local = {n for n in _vars_of_goals(goals) + _expr_var_names(expr.template)
-                 if not env.seen(n)}
+        local = {
+            n for n in _vars_of_goals(goals) + _expr_var_names(expr.template) if not env.seen(n)
+        }
         saved = env.localise(local)
         for name in sorted(local):
             code.emit(f"{env.py(name)} = [None]")

@@ -136,10 +136,17 @@ class Evaluation:
         updates: receives the ``++`` updates of every rule fired.
     """
 
-    def __init__(self, procedures: dict[tuple[str, int], ProcedureCode], *,
-                 resources_of: Callable[[ProcedureCode, Term], tuple[Term, ...]],
-                 guard_resources: bool, task: str, now: float, scheduler: Scheduler,
-                 updates: list[Update]) -> None:
+    def __init__(
+        self,
+        procedures: dict[tuple[str, int], ProcedureCode],
+        *,
+        resources_of: Callable[[ProcedureCode, Term], tuple[Term, ...]],
+        guard_resources: bool,
+        task: str,
+        now: float,
+        scheduler: Scheduler,
+        updates: list[Update],
+    ) -> None:
         self.procedures = procedures
         self.resources_of = resources_of
         self.guard_resources = guard_resources
@@ -170,7 +177,8 @@ class Evaluation:
             if found is not None:
                 frames, actions = found
                 refired = (
-                    isinstance(frame, RuleFrame) and isinstance(frames[0], RuleFrame)
+                    isinstance(frame, RuleFrame)
+                    and isinstance(frames[0], RuleFrame)
                     and frames[0].rule == frame.rule
                 )
                 return Change(stack[:level] + frames, actions, level, refired)
@@ -195,8 +203,9 @@ class Evaluation:
         assert found is not None  # a fresh call never continues
         return found
 
-    def level(self, call: Term, current: RuleFrame | str | None, in_atomic: bool
-              ) -> tuple[tuple[Frame, ...], tuple[Term, ...]] | None:
+    def level(
+        self, call: Term, current: RuleFrame | str | None, in_atomic: bool
+    ) -> tuple[tuple[Frame, ...], tuple[Term, ...]] | None:
         """Chooses the rule of ``call``; None when ``current`` is continued.
 
         ``current`` is the frame fired at this level by the last evaluation, ``"wait"`` when
@@ -216,8 +225,11 @@ class Evaluation:
             if rule.while_kind == "commit_while" and self._holds(rule, fired, args, now):
                 return None
         for index, rule in enumerate(rules):
-            if fired is not None and index == fired.rule and rule.while_kind == "or_while" and (
-                self._holds(rule, fired, args, now)
+            if (
+                fired is not None
+                and index == fired.rule
+                and rule.while_kind == "or_while"
+                and (self._holds(rule, fired, args, now))
             ):
                 return None
             if index == 1 and procedure.atomic and not in_atomic:
@@ -229,29 +241,45 @@ class Evaluation:
             ids = rule.guard(*args)
             if ids is None:
                 continue
-            if fired is not None and fired.rule == index and fired.ids == ids and (
-                rule.min_time is None
+            if (
+                fired is not None
+                and fired.rule == index
+                and fired.ids == ids
+                and (rule.min_time is None)
             ):
                 return None
-            return self.fire(procedure, index, rule, call, ids=ids, current=current,
-                             in_atomic=in_atomic)
+            return self.fire(
+                procedure, index, rule, call, ids=ids, current=current, in_atomic=in_atomic
+            )
         raise NoMatchingRuleError(call)
 
-    def _holds(self, rule: RuleCode, fired: RuleFrame, args: tuple[Term, ...],
-               now: float) -> bool:
+    def _holds(self, rule: RuleCode, fired: RuleFrame, args: tuple[Term, ...], now: float) -> bool:
         """Whether a fired rule's or_while / commit_while keeps it."""
         if rule.min_time is not None and fired.deadline is not None and now < fired.deadline:
             return True
         return rule.while_test is not None and rule.while_test(*args, *fired.ids) is not None
 
-    def fire(self, procedure: ProcedureCode, index: int, rule: RuleCode, call: Term, *,
-             ids: tuple[Term, ...], current: RuleFrame | str | None, in_atomic: bool
-             ) -> tuple[tuple[Frame, ...], tuple[Term, ...]]:
+    def fire(
+        self,
+        procedure: ProcedureCode,
+        index: int,
+        rule: RuleCode,
+        call: Term,
+        *,
+        ids: tuple[Term, ...],
+        current: RuleFrame | str | None,
+        in_atomic: bool,
+    ) -> tuple[tuple[Frame, ...], tuple[Term, ...]]:
         args = call[1:]
         values = (*args, *ids)
-        if self.guard_resources and not in_atomic and current is not None and (
-            (rule.kind == "empty" and (not procedure.atomic or index == 0))
-            or (rule.kind == "call" and not procedure.atomic)
+        if (
+            self.guard_resources
+            and not in_atomic
+            and current is not None
+            and (
+                (rule.kind == "empty" and (not procedure.atomic or index == 0))
+                or (rule.kind == "call" and not procedure.atomic)
+            )
         ):
             # The task leaves whatever tel_atomic call it was in (reference: cleanup).
             self.scheduler.release(self.task)
@@ -277,8 +305,16 @@ class Evaluation:
 
     # -- timed sequences ------------------------------------------------------------------
 
-    def step(self, call: Term, index: int, rule: RuleCode, *, ids: tuple[Term, ...], step: int,
-             in_atomic: bool) -> tuple[tuple[Frame, ...], tuple[Term, ...]]:
+    def step(
+        self,
+        call: Term,
+        index: int,
+        rule: RuleCode,
+        *,
+        ids: tuple[Term, ...],
+        step: int,
+        in_atomic: bool,
+    ) -> tuple[tuple[Frame, ...], tuple[Term, ...]]:
         code = rule.steps[step]
         values = (*call[1:], *ids)
         deadline = INF
@@ -296,8 +332,9 @@ class Evaluation:
             return None
         rule = self.procedure(frame.call).rules[frame.rule]
         following = (frame.step + 1) % len(rule.steps)
-        return self.step(frame.call, frame.rule, rule, ids=frame.ids, step=following,
-                         in_atomic=frame.in_atomic)
+        return self.step(
+            frame.call, frame.rule, rule, ids=frame.ids, step=following, in_atomic=frame.in_atomic
+        )
 
 
 def _ground(values: tuple[Term, ...]) -> tuple[Term, ...]:
@@ -307,8 +344,10 @@ def _ground(values: tuple[Term, ...]) -> tuple[Term, ...]:
 def _seconds(values: tuple[Term, ...], what: str) -> float:
     (value,) = values
     if type(value) not in (int, float) or value < 0:
-        raise EvalError(f"{what} must be a non-negative number of seconds, got "
-                        f"{format_term(value)}", ("type_error", value))
+        raise EvalError(
+            f"{what} must be a non-negative number of seconds, got {format_term(value)}",
+            ("type_error", value),
+        )
     return float(value)
 
 

@@ -69,11 +69,70 @@ class Token:
 # Longest symbols first so that e.g. '~+>' wins over '~'.
 _SYMBOLS = sorted(
     [
-        "::=", "::", ":=", "+:=", "-:=", "~+>", "~>", "<=", "=>", "->", "==", "\\==", "\\=",
-        "=?", "<>?", "<>", "++?", "++", "=<", ">=", ">", "<", "=", "@=<", "@>=", "@<", "@>",
-        "=@", "**", "*", "//", "/", "+", "-", "/\\", "\\/", "\\", "#", "$", "&", ";", ",..",
-        "..", "||", "|", ":", "?-", "??", "?", "!", ">>>", "<<<", ">>", "<<", ".", "(", ")",
-        "[", "]", "{", "}", ",", "@", "^",
+        "::=",
+        "::",
+        ":=",
+        "+:=",
+        "-:=",
+        "~+>",
+        "~>",
+        "<=",
+        "=>",
+        "->",
+        "==",
+        "\\==",
+        "\\=",
+        "=?",
+        "<>?",
+        "<>",
+        "++?",
+        "++",
+        "=<",
+        ">=",
+        ">",
+        "<",
+        "=",
+        "@=<",
+        "@>=",
+        "@<",
+        "@>",
+        "=@",
+        "**",
+        "*",
+        "//",
+        "/",
+        "+",
+        "-",
+        "/\\",
+        "\\/",
+        "\\",
+        "#",
+        "$",
+        "&",
+        ";",
+        ",..",
+        "..",
+        "||",
+        "|",
+        ":",
+        "?-",
+        "??",
+        "?",
+        "!",
+        ">>>",
+        "<<<",
+        ">>",
+        "<<",
+        ".",
+        "(",
+        ")",
+        "[",
+        "]",
+        "{",
+        "}",
+        ",",
+        "@",
+        "^",
     ],
     key=len,
     reverse=True,
@@ -98,8 +157,22 @@ _TOKEN_RE = re.compile(
     re.VERBOSE | re.DOTALL,
 )
 
-_ESCAPES = {"n": "\n", "t": "\t", "r": "\r", "a": "\a", "b": "\b", "f": "\f", "v": "\v",
-            "e": "\x1b", "s": " ", "d": "\x7f", "\\": "\\", "'": "'", '"': '"', "0": "\0"}
+_ESCAPES = {
+    "n": "\n",
+    "t": "\t",
+    "r": "\r",
+    "a": "\a",
+    "b": "\b",
+    "f": "\f",
+    "v": "\v",
+    "e": "\x1b",
+    "s": " ",
+    "d": "\x7f",
+    "\\": "\\",
+    "'": "'",
+    '"': '"',
+    "0": "\0",
+}
 
 
 def _unescape(body: str, source: str, text: str, offset: int) -> str:
@@ -142,8 +215,9 @@ def _radix_value(lexeme: str) -> int:
     return int(digits, base)
 
 
-def tokenize(text: str, source: str = "<string>",
-             errors: list[SourceError] | None = None) -> list[Token]:
+def tokenize(
+    text: str, source: str = "<string>", errors: list[SourceError] | None = None
+) -> list[Token]:
     """Splits ``text`` into tokens, ending with one END token.
 
     With an ``errors`` list, bad characters are reported there and skipped so that the rest
@@ -167,11 +241,12 @@ def tokenize(text: str, source: str = "<string>",
             if char in "'\"":
                 problem = SourceError.at(
                     f"unterminated {'quoted atom' if char == chr(39) else 'string'}",
-                    source, text, position,
+                    source,
+                    text,
+                    position,
                 )
             else:
-                problem = SourceError.at(f"unexpected character {char!r}", source, text,
-                                         position)
+                problem = SourceError.at(f"unexpected character {char!r}", source, text, position)
             if errors is None:
                 raise problem
             errors.append(problem)
@@ -194,8 +269,9 @@ def tokenize(text: str, source: str = "<string>",
             spaced = True
         else:
             if group == "int":
-                token = Token(Kind.INT, lexeme, int(lexeme), position, line, column, spaced,
-                              end=found.end())
+                token = Token(
+                    Kind.INT, lexeme, int(lexeme), position, line, column, spaced, end=found.end()
+                )
             elif group == "radix":
                 try:
                     value = _radix_value(lexeme)
@@ -203,28 +279,42 @@ def tokenize(text: str, source: str = "<string>",
                     raise SourceError.at(
                         f"malformed number {lexeme!r}: {exc}", source, text, position
                     ) from exc
-                token = Token(Kind.INT, lexeme, value, position, line, column, spaced,
-                              end=found.end())
+                token = Token(
+                    Kind.INT, lexeme, value, position, line, column, spaced, end=found.end()
+                )
             elif group == "float":
-                token = Token(Kind.FLOAT, lexeme, float(lexeme), position, line, column, spaced,
-                              end=found.end())
+                token = Token(
+                    Kind.FLOAT,
+                    lexeme,
+                    float(lexeme),
+                    position,
+                    line,
+                    column,
+                    spaced,
+                    end=found.end(),
+                )
             elif group == "var":
-                token = Token(Kind.VAR, lexeme, None, position, line, column, spaced,
-                              end=found.end())
+                token = Token(
+                    Kind.VAR, lexeme, None, position, line, column, spaced, end=found.end()
+                )
             elif group == "word":
-                token = Token(Kind.ATOM, lexeme, None, position, line, column, spaced,
-                              end=found.end())
+                token = Token(
+                    Kind.ATOM, lexeme, None, position, line, column, spaced, end=found.end()
+                )
             elif group == "qatom":
                 name = _unescape(lexeme[1:-1].replace("''", "'"), source, text, position + 1)
-                token = Token(Kind.ATOM, name, None, position, line, column, spaced, True,
-                              end=found.end())
+                token = Token(
+                    Kind.ATOM, name, None, position, line, column, spaced, True, end=found.end()
+                )
             elif group == "string":
                 value_text = _unescape(lexeme[1:-1], source, text, position + 1)
-                token = Token(Kind.STRING, value_text, None, position, line, column, spaced,
-                              end=found.end())
+                token = Token(
+                    Kind.STRING, value_text, None, position, line, column, spaced, end=found.end()
+                )
             else:
-                token = Token(Kind.PUNCT, lexeme, None, position, line, column, spaced,
-                              end=found.end())
+                token = Token(
+                    Kind.PUNCT, lexeme, None, position, line, column, spaced, end=found.end()
+                )
             tokens.append(token)
             spaced = False
             if group == "string" and "\n" in lexeme:

@@ -54,14 +54,32 @@ class Machine:
         ns = self.ns
         trail = self.trail
         ns.update(
-            TR=trail, TP=trail.append, unify=runtime.make_unify(trail), NIL=NIL, CONS=CONS,
-            TUPLE=TUPLE, STOP=runtime.STOP, STOPK=runtime.stop_continuation,
+            TR=trail,
+            TP=trail.append,
+            unify=runtime.make_unify(trail),
+            NIL=NIL,
+            CONS=CONS,
+            TUPLE=TUPLE,
+            STOP=runtime.STOP,
+            STOPK=runtime.stop_continuation,
             EMPTYK=tuple,
-            resolve=resolve, deref=deref, IS_GROUND=is_ground, identical=runtime.identical,
-            NUM=runtime.number, ORDER=order_key, make_list=make_list, list_of=runtime.list_of,
-            nomatch=runtime.no_matching_function_rule, EvalError=runtime.EvalError,
-            EMPTY=(), BSP=[], DA=set().add, SCHED=None, NOW=lambda: 0.0,
-            GENERIC=self._generic_lookup, math=math,
+            resolve=resolve,
+            deref=deref,
+            IS_GROUND=is_ground,
+            identical=runtime.identical,
+            NUM=runtime.number,
+            ORDER=order_key,
+            make_list=make_list,
+            list_of=runtime.list_of,
+            nomatch=runtime.no_matching_function_rule,
+            EvalError=runtime.EvalError,
+            EMPTY=(),
+            BSP=[],
+            DA=set().add,
+            SCHED=None,
+            NOW=lambda: 0.0,
+            GENERIC=self._generic_lookup,
+            math=math,
         )
         for function in [*runtime.BINARY_OPERATORS.values(), *runtime.UNARY_OPERATORS.values()]:
             ns[f"OP_{function.__name__}"] = function
@@ -74,8 +92,14 @@ class Machine:
         ns["N_get_active_resources"] = self._native_active
         ns["N_get_waiting_resources"] = self._native_waiting
 
-    def bind(self, relations: list[RelationFacts], record: Callable[[Any], None],
-             now: Callable[[], float], scheduler: Any, memo: MemoTable) -> None:
+    def bind(
+        self,
+        relations: list[RelationFacts],
+        record: Callable[[Any], None],
+        now: Callable[[], float],
+        scheduler: Any,
+        memo: MemoTable,
+    ) -> None:
         """Sets the belief store, dependency recorder, clock, scheduler view and memo table."""
         ns = self.ns
         ns["BSP"] = relations
@@ -86,8 +110,9 @@ class Machine:
 
     # Python-implemented relations, same calling convention as compiled ones.
 
-    def _generic_lookup(self, relation: RelationFacts, args: tuple[Term, ...],
-                        k: Callable[[], Any]) -> Any:
+    def _generic_lookup(
+        self, relation: RelationFacts, args: tuple[Term, ...], k: Callable[[], Any]
+    ) -> Any:
         unify = self.ns["unify"]
         trail = self.trail
         mark = len(trail)
@@ -116,8 +141,9 @@ class Machine:
     def _native_in(self, x: Term, items: Term, k: Callable[[], Any]) -> Any:
         return self._each(x, runtime.list_of(items, "in"), k)
 
-    def _native_split(self, subject: Term, fixed: tuple[int | None, ...],
-                      k: Callable[..., Any]) -> Any:
+    def _native_split(
+        self, subject: Term, fixed: tuple[int | None, ...], k: Callable[..., Any]
+    ) -> Any:
         """Calls ``k(part1, ..., partN)`` for every way of cutting the list into N
         consecutive parts (a part of fixed length only with that length), shortest first
         part first, then shortest second part, ... A part whose fixed length is -1 is
@@ -149,7 +175,7 @@ class Machine:
                 lengths = (want,) if want <= size - start else ()
             anonymous = want == -1
             for length in lengths:
-                parts.append(None if anonymous else make_list(items[start:start + length]))
+                parts.append(None if anonymous else make_list(items[start : start + length]))
                 found = cut(index + 1, start + length)
                 parts.pop()
                 if found is not None:
@@ -158,8 +184,7 @@ class Machine:
 
         return cut(0, 0)
 
-    def _pairs(self, a: Term, b: Term, pairs: list[tuple[Term, Term]],
-               k: Callable[[], Any]) -> Any:
+    def _pairs(self, a: Term, b: Term, pairs: list[tuple[Term, Term]], k: Callable[[], Any]) -> Any:
         unify = self.ns["unify"]
         trail = self.trail
         mark = len(trail)
@@ -181,9 +206,11 @@ class Machine:
     def _native_resources(self, name: Term, resources: Term, k: Callable[[], Any]) -> Any:
         self.ns["DA"](("$resources",))
         scheduler = self.ns["SCHED"]
-        pairs = [] if scheduler is None else [
-            (task, make_list(res)) for task, res in scheduler.active_resources()
-        ]
+        pairs = (
+            []
+            if scheduler is None
+            else [(task, make_list(res)) for task, res in scheduler.active_resources()]
+        )
         return self._pairs(name, resources, pairs, k)
 
     def _resource_list(self, entries: list[tuple[str, tuple[Term, ...]]]) -> Term:

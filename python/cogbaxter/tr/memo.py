@@ -35,8 +35,9 @@ class Memo:
         unify: the machine's unification function.
     """
 
-    def __init__(self, ns: dict[str, Any], trail: list[list[Any]],
-                 unify: Callable[[Term, Term], bool]) -> None:
+    def __init__(
+        self, ns: dict[str, Any], trail: list[list[Any]], unify: Callable[[Term, Term], bool]
+    ) -> None:
         self.ns = ns
         self.trail = trail
         self.unify = unify
@@ -60,8 +61,14 @@ class Memo:
             outer(dep)
         return found, frozenset(deps)
 
-    def relation(self, key: Any, implementation: Callable[..., Any], bound: tuple[int, ...],
-                 args: tuple[Term, ...], k: Continuation) -> Any:
+    def relation(
+        self,
+        key: Any,
+        implementation: Callable[..., Any],
+        bound: tuple[int, ...],
+        args: tuple[Term, ...],
+        k: Continuation,
+    ) -> Any:
         """A call of an mrel relation (its compiled rules are ``implementation``)."""
         inputs = tuple(ground_value(args[i]) for i in bound)
         if None in inputs:
@@ -85,9 +92,14 @@ class Memo:
                 trail.pop()[0] = None
         return None
 
-    def _solve(self, entry_key: tuple[Any, ...], implementation: Callable[..., Any],
-               bound: tuple[int, ...], inputs: tuple[Term, ...], arity: int
-               ) -> tuple[Any, frozenset[Any]]:
+    def _solve(
+        self,
+        entry_key: tuple[Any, ...],
+        implementation: Callable[..., Any],
+        bound: tuple[int, ...],
+        inputs: tuple[Term, ...],
+        arity: int,
+    ) -> tuple[Any, frozenset[Any]]:
         given = dict(zip(bound, inputs, strict=True))
         call = tuple(given.get(i, [None]) for i in range(arity))
         answers: list[tuple[Term, ...]] = []
@@ -111,8 +123,9 @@ class Memo:
             self.table[entry_key] = entry
         return entry
 
-    def function(self, key: Any, implementation: Callable[..., Term],
-                 args: tuple[Term, ...]) -> Term:
+    def function(
+        self, key: Any, implementation: Callable[..., Term], args: tuple[Term, ...]
+    ) -> Term:
         """A call of an mfun function (its compiled rules are ``implementation``)."""
         values = tuple(ground_value(arg) for arg in args)
         if None in values:

@@ -80,8 +80,8 @@ class TRBelief:
     state: AgentState
     time: float
     cycles: int = 0
-    _reactions: dict[frozenset[TaskRequest], tuple[frozenset[tuple[str, ...]], TRBelief]] = (
-        field(default_factory=dict, repr=False)
+    _reactions: dict[frozenset[TaskRequest], tuple[frozenset[tuple[str, ...]], TRBelief]] = field(
+        default_factory=dict, repr=False
     )
 
     @property
@@ -91,8 +91,10 @@ class TRBelief:
 
     def actions_by_task(self) -> dict[str, tuple[str, ...]]:
         """Each running task's current robotic actions, in TeleoR syntax."""
-        return {name: tuple(format_term(a) for a in task.actions)
-                for name, task in self.state.tasks.items()}
+        return {
+            name: tuple(format_term(a) for a in task.actions)
+            for name, task in self.state.tasks.items()
+        }
 
 
 def _subsets(requests: tuple[TaskRequest, ...]) -> Iterable[frozenset[TaskRequest]]:
@@ -101,10 +103,16 @@ def _subsets(requests: tuple[TaskRequest, ...]) -> Iterable[frozenset[TaskReques
             yield frozenset(chosen)
 
 
-def tr_node(program: Program, name: str = "tr", *, requests: Iterable[TaskRequest] = (),
-            initial: Iterable[TaskRequest] = (),
-            task_sets: Iterable[Iterable[TaskRequest]] | None = None, period: float = 0.05,
-            clock: Callable[[], float] | None = None) -> CognitiveNode[Any, Any, Any, Any]:
+def tr_node(
+    program: Program,
+    name: str = "tr",
+    *,
+    requests: Iterable[TaskRequest] = (),
+    initial: Iterable[TaskRequest] = (),
+    task_sets: Iterable[Iterable[TaskRequest]] | None = None,
+    period: float = 0.05,
+    clock: Callable[[], float] | None = None,
+) -> CognitiveNode[Any, Any, Any, Any]:
     """A cognitive node running ``program``.
 
     Args:
@@ -133,15 +141,17 @@ def tr_node(program: Program, name: str = "tr", *, requests: Iterable[TaskReques
         probe.start_task(request.call, request.name)  # validates the call
     if task_sets is None:
         if len(accepted) > _MAX_ENUMERATED:
-            raise ValueError(f"{len(accepted)} requests: pass task_sets, the combinations "
-                             "that may be requested")
+            raise ValueError(
+                f"{len(accepted)} requests: pass task_sets, the combinations that may be requested"
+            )
         sets = set(_subsets(accepted))
     else:
         sets = {frozenset(chosen) for chosen in task_sets} | {frozenset()}
     sets.add(initial_set)
 
-    def react(tasks: frozenset[TaskRequest], belief: TRBelief
-              ) -> tuple[frozenset[tuple[str, ...]], TRBelief]:
+    def react(
+        tasks: frozenset[TaskRequest], belief: TRBelief
+    ) -> tuple[frozenset[tuple[str, ...]], TRBelief]:
         found = belief._reactions.get(tasks)  # what π already computed for this belief
         if found is not None:
             return found
@@ -171,17 +181,26 @@ def tr_node(program: Program, name: str = "tr", *, requests: Iterable[TaskReques
             return initial_policy
         policy = policies.get(frozenset(parameters))
         if policy is None:
-            raise LanguageError(f"node {name!r}: the task set "
-                                f"{sorted(r.name for r in parameters)} is not one it accepts")
+            raise LanguageError(
+                f"node {name!r}: the task set "
+                f"{sorted(r.name for r in parameters)} is not one it accepts"
+            )
         return policy
 
-    declared = {(key[0], key[1]) for key, info in program.symbols.relations.items()
-                if info.kind == "percept"}
+    declared = {
+        (key[0], key[1])
+        for key, info in program.symbols.relations.items()
+        if info.kind == "percept"
+    }
 
     def percept(value: object) -> bool:
-        return (isinstance(value, tuple) and len(value) >= 1 and isinstance(value[0], str)
-                and (value[0], len(value) - 1) in declared
-                and all(isinstance(arg, str) for arg in value[1:]))
+        return (
+            isinstance(value, tuple)
+            and len(value) >= 1
+            and isinstance(value[0], str)
+            and (value[0], len(value) - 1) in declared
+            and all(isinstance(arg, str) for arg in value[1:])
+        )
 
     def observe(percepts: frozenset[tuple[str, ...]], belief: TRBelief) -> TRBelief:
         state = belief.state.copy()
@@ -190,8 +209,10 @@ def tr_node(program: Program, name: str = "tr", *, requests: Iterable[TaskReques
             agent.set_percepts([fact_to_term(fact) for fact in sorted(percepts)])
         except ValueError as exc:
             raise LanguageError(f"node {name!r}: {exc}") from exc
-        now = float(clock()) if clock is not None else (
-            belief.time + period if belief.cycles else 0.0
+        now = (
+            float(clock())
+            if clock is not None
+            else (belief.time + period if belief.cycles else 0.0)
         )
         return TRBelief(state, now, belief.cycles + 1)
 
@@ -199,12 +220,15 @@ def tr_node(program: Program, name: str = "tr", *, requests: Iterable[TaskReques
         for chosen, after in reversed(list(belief._reactions.values())):  # latest π first
             if chosen == actions:
                 return after
-        current = frozenset(TaskRequest(n, format_term(t.call))
-                            for n, t in belief.state.tasks.items())
+        current = frozenset(
+            TaskRequest(n, format_term(t.call)) for n, t in belief.state.tasks.items()
+        )
         chosen, after = react(current, belief)
         if chosen != actions:
-            raise LanguageError(f"node {name!r}: the actions {sorted(actions)} are not what "
-                                "its program chose for this belief")
+            raise LanguageError(
+                f"node {name!r}: the actions {sorted(actions)} are not what "
+                "its program chose for this belief"
+            )
         return after
 
     language = CognitiveLanguage(
@@ -214,8 +238,12 @@ def tr_node(program: Program, name: str = "tr", *, requests: Iterable[TaskReques
         observations=OfType(tuple, percept, "percepts the program declares"),
     )
     return CognitiveNode(
-        name=name, language=language,
+        name=name,
+        language=language,
         initial_belief=TRBelief(AgentState(program.new_beliefs()), 0.0),
-        initial_policy=initial_policy, policies=policies.values(), select_policy=select,
-        observation_update=observe, action_update=act,
+        initial_policy=initial_policy,
+        policies=policies.values(),
+        select_policy=select,
+        observation_update=observe,
+        action_update=act,
     )

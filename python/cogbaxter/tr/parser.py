@@ -43,16 +43,66 @@ _COMPARISONS = frozenset(
 )
 RESERVED = frozenset(
     [
-        "act", "atomic_action", "tel_atomic", "case", "commit_while", "def", "default", "dyn",
-        "except", "exists", "forall", "from", "from_thread", "fun", "mfun", "min_time", "mrel",
-        "or_while", "query_at", "receive", "rel", "repeat", "retry", "tel_start", "tel",
-        "tel_action", "tel_percept", "timeout", "to", "to_thread", "try", "until", "wait",
-        "wait_case", "not", "once", "in", "mod", "rem", "union", "diff", "inter",
+        "act",
+        "atomic_action",
+        "tel_atomic",
+        "case",
+        "commit_while",
+        "def",
+        "default",
+        "dyn",
+        "except",
+        "exists",
+        "forall",
+        "from",
+        "from_thread",
+        "fun",
+        "mfun",
+        "min_time",
+        "mrel",
+        "or_while",
+        "query_at",
+        "receive",
+        "rel",
+        "repeat",
+        "retry",
+        "tel_start",
+        "tel",
+        "tel_action",
+        "tel_percept",
+        "timeout",
+        "to",
+        "to_thread",
+        "try",
+        "until",
+        "wait",
+        "wait_case",
+        "not",
+        "once",
+        "in",
+        "mod",
+        "rem",
+        "union",
+        "diff",
+        "inter",
     ]
 )
 DECLARATION_KINDS = frozenset(
-    {"rel", "dyn", "fun", "mrel", "mfun", "act", "tel", "tel_start", "tel_atomic",
-     "tel_percept", "tel_action", "tel_percepts", "tel_actions"}
+    {
+        "rel",
+        "dyn",
+        "fun",
+        "mrel",
+        "mfun",
+        "act",
+        "tel",
+        "tel_start",
+        "tel_atomic",
+        "tel_percept",
+        "tel_action",
+        "tel_percepts",
+        "tel_actions",
+    }
 )
 _ITEM_KEYWORDS = DECLARATION_KINDS | {"def"}
 _CODE_TYPES = frozenset({"fun", "rel", "act", "tel", "dyn"})
@@ -118,7 +168,9 @@ class Parser:
         raise _AbandonItemError(
             SourceError.at(
                 f"syntax error: expected {expected}, found {token.describe()}",
-                self.source, self.text, token.offset,
+                self.source,
+                self.text,
+                token.offset,
             ),
             None,
         )
@@ -160,15 +212,25 @@ class Parser:
             self.index = begin
             self.stop = end
             last = self.tokens[end - 1]
-            self.end_token = Token(Kind.END, "", None, last.end, last.line,
-                                   last.column + last.end - last.offset, True, end=last.end)
+            self.end_token = Token(
+                Kind.END,
+                "",
+                None,
+                last.end,
+                last.line,
+                last.column + last.end - last.offset,
+                True,
+                end=last.end,
+            )
             first = self.tokens[begin]
             if first.column != 1:
                 self.errors.append(
                     SourceError.at(
                         "a program item must start at the left end of a line "
                         "(continuation lines are indented)",
-                        self.source, self.text, first.offset,
+                        self.source,
+                        self.text,
+                        first.offset,
                     )
                 )
             try:
@@ -192,8 +254,10 @@ class Parser:
                 return self.type_definition()
             if token.text in DECLARATION_KINDS:
                 return self.declaration()
-            if token.text in ("int", "num") and self.peek(1).kind is Kind.ATOM and (
-                self.peek(2).text == ":="
+            if (
+                token.text in ("int", "num")
+                and self.peek(1).kind is Kind.ATOM
+                and (self.peek(2).text == ":=")
             ):
                 self.unsupported_here("global variable declaration", token.offset)
         if self.at("?-"):
@@ -477,8 +541,9 @@ class Parser:
             self.fail("'or_while' or 'commit_while' before 'min_time'")
         if self.accept("~+>"):
             updates = self.updates()
-            return t.TRRule(guard, while_kind, while_cond, min_time, (), None, updates,
-                            start.offset)
+            return t.TRRule(
+                guard, while_kind, while_cond, min_time, (), None, updates, start.offset
+            )
         self.expect("~>", "'~>' after the guard")
         actions: tuple[t.Expr, ...] = ()
         timed = None
@@ -496,8 +561,9 @@ class Parser:
         updates: tuple[t.Update, ...] = ()
         if self.accept("++"):
             updates = self.updates()
-        return t.TRRule(guard, while_kind, while_cond, min_time, actions, timed, updates,
-                        start.offset)
+        return t.TRRule(
+            guard, while_kind, while_cond, min_time, actions, timed, updates, start.offset
+        )
 
     def action_list(self) -> list[t.Expr]:
         actions = [self.action()]
@@ -565,7 +631,9 @@ class Parser:
                 raise _AbandonItemError(
                     SourceError.at(
                         f"{term.name} takes {wanted} list argument{'s' if wanted > 1 else ''}",
-                        self.source, self.text, term.pos,
+                        self.source,
+                        self.text,
+                        term.pos,
                     ),
                     None,
                 )
@@ -586,9 +654,12 @@ class Parser:
 
     def var_sequence(self) -> tuple[t.Var, ...]:
         found = []
-        parenthesised = self.at("(") and self.peek(1).kind is Kind.VAR and (
-            self.peek(2).text in (",", ")")
-        ) and self._closes_var_list()
+        parenthesised = (
+            self.at("(")
+            and self.peek(1).kind is Kind.VAR
+            and (self.peek(2).text in (",", ")"))
+            and self._closes_var_list()
+        )
         if parenthesised:
             self.advance()
         while True:
@@ -661,8 +732,11 @@ class Parser:
             except _AbandonItemError:
                 pass
             self.index = saved
-        if token.kind is Kind.ATOM and token.text == "type" and not token.quoted and (
-            self.peek(1).text == "(" and not self.peek(1).spaced
+        if (
+            token.kind is Kind.ATOM
+            and token.text == "type"
+            and not token.quoted
+            and (self.peek(1).text == "(" and not self.peek(1).spaced)
         ):
             self.advance()
             self.advance()
@@ -673,9 +747,9 @@ class Parser:
             return t.TypeTest(term, type_expr.type, token.offset)
         left = self.expr()
         follower = self.peek()
-        if (follower.kind is Kind.PUNCT or (
-            follower.kind is Kind.ATOM and not follower.quoted
-        )) and follower.text in _COMPARISONS:
+        if (
+            follower.kind is Kind.PUNCT or (follower.kind is Kind.ATOM and not follower.quoted)
+        ) and follower.text in _COMPARISONS:
             self.advance()
             right = self.expr()
             return t.Compare(follower.text, left, right, follower.offset)
@@ -686,8 +760,7 @@ class Parser:
         if isinstance(left, t.Atom) and left.name in ("true", "false"):
             return t.Call(left.name, (), left.pos)
         if isinstance(left, t.Atom):
-            self.fail(f"a condition (write {left.name}() to call a zero-argument relation)",
-                      token)
+            self.fail(f"a condition (write {left.name}() to call a zero-argument relation)", token)
         self.fail("a condition", token)
 
     def _continues_a_term(self, token: Token) -> bool:
@@ -725,9 +798,11 @@ class Parser:
         left = self.prefix_expr()
         while True:
             token = self.peek()
-            if token.kind is Kind.PUNCT or (token.kind is Kind.ATOM and not token.quoted and (
-                token.text in _WORD_OPERATORS or token.text in _SET_OPERATORS
-            )):
+            if token.kind is Kind.PUNCT or (
+                token.kind is Kind.ATOM
+                and not token.quoted
+                and (token.text in _WORD_OPERATORS or token.text in _SET_OPERATORS)
+            ):
                 op = token.text
             else:
                 break

@@ -118,8 +118,10 @@ def _rule_kind(rule: t.TRRule, symbols: Symbols) -> str:
     if not rule.actions:
         return "empty"
     first = rule.actions[0]
-    if len(rule.actions) == 1 and isinstance(first, t.Compound) and (
-        (first.name, len(first.args)) in symbols.procedures
+    if (
+        len(rule.actions) == 1
+        and isinstance(first, t.Compound)
+        and ((first.name, len(first.args)) in symbols.procedures)
     ):
         return "call"
     return "actions"
@@ -134,14 +136,22 @@ def compile_procedures(symbols: Symbols, compiler: Compiler) -> dict[Key, Proced
         params = tuple(arg.name for arg in procedure.head.args if isinstance(arg, t.Var))
         rules = []
         for number, rule in enumerate(procedure.rules, start=1):
-            rules.append(_compile_rule(rule, number, params, symbols=symbols, compiler=compiler,
-                                       lines=lines))
+            rules.append(
+                _compile_rule(rule, number, params, symbols=symbols, compiler=compiler, lines=lines)
+            )
         compiled[key] = ProcedureCode(key, info.kind, params, info.resource_args, tuple(rules))
     return compiled
 
 
-def _compile_rule(rule: t.TRRule, number: int, params: tuple[str, ...], *, symbols: Symbols,
-                  compiler: Compiler, lines: list[str]) -> RuleCode:
+def _compile_rule(
+    rule: t.TRRule,
+    number: int,
+    params: tuple[str, ...],
+    *,
+    symbols: Symbols,
+    compiler: Compiler,
+    lines: list[str],
+) -> RuleCode:
     ids = _identity_variables(rule, set(params))
     inputs = [*params, *ids]
     guard = compiler.query(rule.guard, list(params), list(ids))
@@ -160,8 +170,9 @@ def _compile_rule(rule: t.TRRule, number: int, params: tuple[str, ...], *, symbo
             is_call = isinstance(step.action, t.Compound) and (
                 (step.action.name, len(step.action.args)) in symbols.procedures
             )
-            duration = (compiler.values([step.duration], inputs)
-                        if step.duration is not None else None)
+            duration = (
+                compiler.values([step.duration], inputs) if step.duration is not None else None
+            )
             steps.append(StepCode(is_call, compiler.values([step.action], inputs), duration))
     updates = []
     for update in rule.updates:
@@ -172,5 +183,17 @@ def _compile_rule(rule: t.TRRule, number: int, params: tuple[str, ...], *, symbo
         updates.append((update.kind, tuple(builders)))
     line = symbols.text.count("\n", 0, rule.pos) + 1
     text = lines[line - 1].strip() if line - 1 < len(lines) else ""
-    return RuleCode(number, line, text, guard, ids, rule.while_kind, while_test, min_time,
-                    kind, build, tuple(steps), tuple(updates))
+    return RuleCode(
+        number,
+        line,
+        text,
+        guard,
+        ids,
+        rule.while_kind,
+        while_test,
+        min_time,
+        kind,
+        build,
+        tuple(steps),
+        tuple(updates),
+    )

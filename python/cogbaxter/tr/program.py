@@ -79,13 +79,15 @@ class Summary:
         def line(label: str, names: tuple[str, ...]) -> str:
             return f"{label} ({len(names)}): {', '.join(names) if names else '-'}"
 
-        return "\n".join([
-            line("procedures", self.procedures),
-            line("relations", self.relations),
-            line("functions", self.functions),
-            line("percepts", self.percepts),
-            line("actions", self.actions),
-        ])
+        return "\n".join(
+            [
+                line("procedures", self.procedures),
+                line("relations", self.relations),
+                line("functions", self.functions),
+                line("percepts", self.percepts),
+                line("actions", self.actions),
+            ]
+        )
 
 
 def _position(source: str, text: str, offset: int) -> SourcePosition:
@@ -144,11 +146,14 @@ class Program:
             return tuple(sorted(f"{name}/{arity}" for name, arity in keys))
 
         return Summary(
-            procedures=tuple(sorted(
-                f"{k[0]}/{k[1]} ({info.kind})" for k, info in symbols.procedures.items()
-            )),
-            relations=names(k for k, i in symbols.relations.items()
-                            if i.kind in ("rel", "dyn") and not i.builtin),
+            procedures=tuple(
+                sorted(f"{k[0]}/{k[1]} ({info.kind})" for k, info in symbols.procedures.items())
+            ),
+            relations=names(
+                k
+                for k, i in symbols.relations.items()
+                if i.kind in ("rel", "dyn") and not i.builtin
+            ),
             functions=names(k for k, i in symbols.functions.items() if not i.builtin),
             percepts=names(k for k, i in symbols.relations.items() if i.kind == "percept"),
             actions=names(iter(symbols.actions)),
@@ -209,8 +214,9 @@ class Program:
         info = self.symbols.relations[key]
         for position, (arg, kind) in enumerate(zip(args, info.types, strict=True), start=1):
             if not kind.contains(arg):
-                raise ValueError(f"argument {position} of {format_term(term)} is not of type "
-                                 f"{kind}")
+                raise ValueError(
+                    f"argument {position} of {format_term(term)} is not of type {kind}"
+                )
         return relation, tuple(args)
 
     def fact_term(self, relation: int, args: tuple[Term, ...]) -> Term:
@@ -291,18 +297,19 @@ def ground_term(expr: t.Expr, text: str) -> Term:
         return (atom(expr.name), *(ground_term(arg, text) for arg in expr.args))
     if isinstance(expr, t.ListExpr):
         if expr.tail is not None:
-            raise SourceError.at("a ground term cannot have a list tail", "<term>", text,
-                                 expr.pos)
+            raise SourceError.at("a ground term cannot have a list tail", "<term>", text, expr.pos)
         return make_list([ground_term(item, text) for item in expr.items])
     if isinstance(expr, t.TupleExpr):
         return ("$tuple", *(ground_term(item, text) for item in expr.items))
     what = "a variable" if isinstance(expr, t.Var) else "an expression"
-    raise SourceError.at(f"expected a ground term, found {what}", "<term>", text,
-                         getattr(expr, "pos", 0))
+    raise SourceError.at(
+        f"expected a ground term, found {what}", "<term>", text, getattr(expr, "pos", 0)
+    )
 
 
-def check_text(text: str, source: str = "<string>", skip_unsupported: bool = False
-               ) -> tuple[list[SourceError], list[Skipped], Symbols, t.ProgramTree]:
+def check_text(
+    text: str, source: str = "<string>", skip_unsupported: bool = False
+) -> tuple[list[SourceError], list[Skipped], Symbols, t.ProgramTree]:
     """Parses and checks a program without compiling it.
 
     Returns:
@@ -318,9 +325,15 @@ def check_text(text: str, source: str = "<string>", skip_unsupported: bool = Fal
         if skip_unsupported:
             warnings.append(Skipped(item.what, position))
         else:
-            errors.append(SourceError.at(
-                f"unsupported: {item.what} (outside the supported TeleoR subset; load with "
-                "skip_unsupported to skip it)", source, text, item.pos))
+            errors.append(
+                SourceError.at(
+                    f"unsupported: {item.what} (outside the supported TeleoR subset; load with "
+                    "skip_unsupported to skip it)",
+                    source,
+                    text,
+                    item.pos,
+                )
+            )
     kept = tuple(item for item in tree.items if not isinstance(item, t.Unsupported))
     tree = t.ProgramTree(tree.source, tree.text, kept, ())
     symbols = build_symbols(tree, _prelude())
@@ -351,8 +364,7 @@ def load(text: str, source: str = "<string>", skip_unsupported: bool = False) ->
         initial = tuple(compiler.initial_dyn_facts())
     except CompileError as exc:
         raise ProgramError([SourceError.at(str(exc), source, text, exc.pos)]) from exc
-    return Program(source, text, symbols, machine, procedures, tuple(warnings), initial,
-                   compiler)
+    return Program(source, text, symbols, machine, procedures, tuple(warnings), initial, compiler)
 
 
 def load_file(path: str | Path, skip_unsupported: bool = False) -> Program:

@@ -60,8 +60,9 @@ class EvalError(CogbaxterError):
 def no_matching_function_rule(name: str, args: tuple[Term, ...]) -> EvalError:
     """The error raised when no rule of function ``name`` applies to ``args``."""
     call = format_term((name, *[resolve(arg) for arg in args]))
-    return EvalError(f"no matching rule for function call {call}",
-                     ("no_matching_function_rule", QString(call)))
+    return EvalError(
+        f"no matching rule for function call {call}", ("no_matching_function_rule", QString(call))
+    )
 
 
 def instantiation_error(what: str) -> EvalError:
@@ -113,8 +114,10 @@ def identical(a: Term, b: Term) -> bool:
     if a is b:
         return True
     if type(a) is tuple and type(b) is tuple:
-        return len(a) == len(b) and a[0] == b[0] and all(
-            identical(x, y) for x, y in zip(a[1:], b[1:], strict=True)
+        return (
+            len(a) == len(b)
+            and a[0] == b[0]
+            and all(identical(x, y) for x, y in zip(a[1:], b[1:], strict=True))
         )
     if type(a) is list or type(b) is list:
         return False
@@ -143,14 +146,17 @@ def integer(value: Term, where: str) -> int:
     """The integer a term stands for."""
     found = number(value, where)
     if type(found) is not int:
-        raise EvalError(f"{where} needs an integer, got {found!r}",
-                        ("arithmetic_function_domain_error", found))
+        raise EvalError(
+            f"{where} needs an integer, got {found!r}", ("arithmetic_function_domain_error", found)
+        )
     return found
 
 
 def _domain(expression: str) -> EvalError:
-    return EvalError(f"arithmetic domain error in {expression}",
-                     ("arithmetic_function_domain_error", QString(expression)))
+    return EvalError(
+        f"arithmetic domain error in {expression}",
+        ("arithmetic_function_domain_error", QString(expression)),
+    )
 
 
 def add(a: Term, b: Term) -> int | float:
@@ -256,8 +262,9 @@ def length(a: Term) -> int:
         return len(value.text)
     items = list_items(value)
     if items is None:
-        raise EvalError(f"# needs a list or string, got {format_term(value)}",
-                        ("type_error", QString("#")))
+        raise EvalError(
+            f"# needs a list or string, got {format_term(value)}", ("type_error", QString("#"))
+        )
     return len(items)
 
 
@@ -265,8 +272,9 @@ def concat(a: Term, b: Term) -> Term:
     """``L1 <> L2``: list concatenation."""
     first = list_items(a)
     if first is None:
-        raise EvalError(f"<> needs lists, got {format_term(resolve(a))}",
-                        ("type_error", QString("<>")))
+        raise EvalError(
+            f"<> needs lists, got {format_term(resolve(a))}", ("type_error", QString("<>"))
+        )
     return make_list(first, deref(b))
 
 
@@ -338,12 +346,25 @@ def _prod(a: Term) -> int | float:
 
 
 BINARY_OPERATORS: dict[str, Callable[[Term, Term], Term]] = {
-    "+": add, "-": sub, "*": mul, "/": div, "//": intdiv, "mod": mod, "rem": rem,
-    "**": power, "/\\": bit_and, "\\/": bit_or, "<<": shift_left, ">>": shift_right,
-    "<>": concat, "++": string_concat,
+    "+": add,
+    "-": sub,
+    "*": mul,
+    "/": div,
+    "//": intdiv,
+    "mod": mod,
+    "rem": rem,
+    "**": power,
+    "/\\": bit_and,
+    "\\/": bit_or,
+    "<<": shift_left,
+    ">>": shift_right,
+    "<>": concat,
+    "++": string_concat,
 }
 UNARY_OPERATORS: dict[str, Callable[[Term], Term]] = {
-    "-": negate, "\\": complement, "#": length,
+    "-": negate,
+    "\\": complement,
+    "#": length,
 }
 
 # Built-in functions by (name, arity), callable with run-time terms.
@@ -393,16 +414,20 @@ def list_cell(term: Term, where: str) -> Term:
         list_items(value) is not None
     ):
         return value
-    raise EvalError(f"{where} needs a complete list, got {format_term(resolve(term))}",
-                    ("type_error", QString(where)))
+    raise EvalError(
+        f"{where} needs a complete list, got {format_term(resolve(term))}",
+        ("type_error", QString(where)),
+    )
 
 
 def list_of(term: Term, where: str) -> list[Term]:
     """The elements of a complete list (raises for anything else)."""
     items = list_items(term)
     if items is None:
-        raise EvalError(f"{where} needs a complete list, got {format_term(resolve(term))}",
-                        ("type_error", QString(where)))
+        raise EvalError(
+            f"{where} needs a complete list, got {format_term(resolve(term))}",
+            ("type_error", QString(where)),
+        )
     return items
 
 

@@ -52,8 +52,7 @@ class ResourceQueue:
 
     def copy(self) -> ResourceQueue:
         """An independent copy."""
-        return ResourceQueue(list(self.running), list(self.waiting), dict(self.needs),
-                             self.epoch)
+        return ResourceQueue(list(self.running), list(self.waiting), dict(self.needs), self.epoch)
 
     def add(self, task: str) -> None:
         """A new task joins the back of the queue, needing nothing yet."""
@@ -79,8 +78,9 @@ class ResourceQueue:
         self.waiting.append(task)
         self.epoch += 1
 
-    def can_run(self, task: str, resources: tuple[Term, ...], visited: list[str],
-                overlap: Overlap) -> bool:
+    def can_run(
+        self, task: str, resources: tuple[Term, ...], visited: list[str], overlap: Overlap
+    ) -> bool:
         """Whether ``task`` may enter a call needing ``resources`` now.
 
         ``visited`` are the tasks already evaluated in this round (running ones and those

@@ -147,8 +147,13 @@ class Symbols:
     def arities(self, name: str) -> list[int]:
         """The arities ``name`` has anywhere in the program (for arity-mismatch messages)."""
         found = set()
-        for table in (self.relations, self.functions, self.procedures, self.actions,
-                      self.constructors):
+        for table in (
+            self.relations,
+            self.functions,
+            self.procedures,
+            self.actions,
+            self.constructors,
+        ):
             found.update(arity for key_name, arity in table if key_name == name)
         return sorted(found)
 
@@ -185,7 +190,11 @@ def build_symbols(program: t.ProgramTree, prelude: t.ProgramTree | None) -> Symb
     if OVERLAP_HOOK in symbols.rules and OVERLAP_HOOK not in symbols.relations:
         # The hook is declared by the system: rel overlapping_resources(!list, !list).
         symbols.relations[OVERLAP_HOOK] = RelationInfo(
-            OVERLAP_HOOK[0], 2, "rel", [("!", "!")], (ANY, ANY),
+            OVERLAP_HOOK[0],
+            2,
+            "rel",
+            [("!", "!")],
+            (ANY, ANY),
             symbols.rules[OVERLAP_HOOK][0].pos,
         )
     return symbols
@@ -265,8 +274,10 @@ def _declare(symbols: Symbols, kind: str, signature: t.Signature, builtin: bool)
     if kind in ("rel", "mrel", "dyn", "tel_percept"):
         relation_kind = {"rel": "rel", "mrel": "rel", "dyn": "dyn", "tel_percept": "percept"}[kind]
         existing = symbols.relations.get(key)
-        if existing is not None and existing.kind == relation_kind == "rel" and (
-            existing.builtin == builtin
+        if (
+            existing is not None
+            and existing.kind == relation_kind == "rel"
+            and (existing.builtin == builtin)
         ):
             existing.modes.append(_modes(signature))
             existing.memo = existing.memo or kind == "mrel"
@@ -276,7 +287,13 @@ def _declare(symbols: Symbols, kind: str, signature: t.Signature, builtin: bool)
             return
         modes = _modes(signature) if relation_kind == "rel" else ("?",) * key[1]
         symbols.relations[key] = RelationInfo(
-            key[0], key[1], relation_kind, [modes], arg_types, signature.pos, builtin,
+            key[0],
+            key[1],
+            relation_kind,
+            [modes],
+            arg_types,
+            signature.pos,
+            builtin,
             memo=kind == "mrel",
         )
     elif kind in ("fun", "mfun"):
@@ -286,7 +303,12 @@ def _declare(symbols: Symbols, kind: str, signature: t.Signature, builtin: bool)
         assert signature.result is not None
         _check_type_names(symbols, signature.result)
         symbols.functions[key] = FunctionInfo(
-            key[0], key[1], arg_types, types.resolve(signature.result), signature.pos, builtin,
+            key[0],
+            key[1],
+            arg_types,
+            types.resolve(signature.result),
+            signature.pos,
+            builtin,
             memo=kind == "mfun",
         )
     elif kind in ("tel", "tel_start", "tel_atomic"):

@@ -97,7 +97,9 @@ class TupleType(Type):
     def contains(self, term: Term) -> bool:
         term = deref(term)
         return (
-            type(term) is tuple and term[0] is TUPLE and len(term) == len(self.items) + 1
+            type(term) is tuple
+            and term[0] is TUPLE
+            and len(term) == len(self.items) + 1
             and all(kind.contains(arg) for kind, arg in zip(self.items, term[1:], strict=True))
         )
 
@@ -299,8 +301,13 @@ class TypeTable:
         if values is not None:
             return all(sup.contains(value) for value in values)
         if isinstance(sub, Builtin) and isinstance(sup, Builtin):
-            chains = {"nat": {"int", "num", "atomic"}, "int": {"num", "atomic"},
-                      "num": {"atomic"}, "atom": {"atomic"}, "string": {"atomic"}}
+            chains = {
+                "nat": {"int", "num", "atomic"},
+                "int": {"num", "atomic"},
+                "num": {"atomic"},
+                "atom": {"atomic"},
+                "string": {"atomic"},
+            }
             return sup.name in chains.get(sub.name, set())
         if isinstance(sub, ConstructorType) and isinstance(sup, ConstructorType):
             return all(

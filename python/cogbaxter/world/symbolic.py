@@ -37,10 +37,12 @@ from types import MappingProxyType
 ARMS = ("left", "right")
 TABLES = ("left_table", "right_table", "shared_table")
 HOME = MappingProxyType({"left": "left_table", "right": "right_table"})
-REACH = MappingProxyType({
-    "left": ("left_table", "shared_table"),
-    "right": ("right_table", "shared_table"),
-})
+REACH = MappingProxyType(
+    {
+        "left": ("left_table", "shared_table"),
+        "right": ("right_table", "shared_table"),
+    }
+)
 
 Action = tuple[str, ...]
 """A robotic action: ``(name, arm, ...)`` as in the table above."""
@@ -140,8 +142,12 @@ class SymbolicWorld:
         ValueError: for unknown tables, repeated or malformed block names.
     """
 
-    def __init__(self, piles: Mapping[str, Sequence[Sequence[str]]],
-                 config: WorldConfig | None = None, seed: int = 0) -> None:
+    def __init__(
+        self,
+        piles: Mapping[str, Sequence[Sequence[str]]],
+        config: WorldConfig | None = None,
+        seed: int = 0,
+    ) -> None:
         self.config = config or WorldConfig()
         self.random = random.Random(seed)
         self.time = 0.0
@@ -209,8 +215,7 @@ class SymbolicWorld:
         if not self.clear(blocks[0]) or self.support[blocks[-1]] != ("table", table):
             return False
         return all(
-            self.support[upper] == ("block", lower)
-            for upper, lower in itertools.pairwise(blocks)
+            self.support[upper] == ("block", lower) for upper, lower in itertools.pairwise(blocks)
         )
 
     def stacked_from_bottom(self, blocks: Sequence[str], table: str) -> int:
@@ -279,9 +284,13 @@ class SymbolicWorld:
                     state.done = True
                 else:
                     state.progress = 0.0
-        shared = [arm for arm, state in self.arms.items()
-                  if state.action is not None and not state.done
-                  and state.over not in self.config.home.values()]
+        shared = [
+            arm
+            for arm, state in self.arms.items()
+            if state.action is not None
+            and not state.done
+            and state.over not in self.config.home.values()
+        ]
         if len(shared) > 1:
             self.clashes += 1
         self.outcomes.extend(completed)
@@ -302,8 +311,10 @@ class SymbolicWorld:
 
     def _complete(self, arm: str, action: Action) -> Outcome:
         reason = self._precondition_failure(arm, action)
-        if reason is None and self.config.failure_rate and (
-            self.random.random() < self.config.failure_rate
+        if (
+            reason is None
+            and self.config.failure_rate
+            and (self.random.random() < self.config.failure_rate)
         ):
             reason = "the gripper slipped"
         if reason is not None:
@@ -316,8 +327,8 @@ class SymbolicWorld:
         else:
             held = state.holding
             assert held is not None
-            self.support[held] = ("block", action[2]) if action[0] == "put_on_block" else (
-                "table", action[-1]
+            self.support[held] = (
+                ("block", action[2]) if action[0] == "put_on_block" else ("table", action[-1])
             )
             state.holding = None
         return Outcome(self.time, action, True)
@@ -395,9 +406,17 @@ class Human:
         tables: the tables random interventions use (None: every table).
     """
 
-    def __init__(self, script: Iterable[Event] = (), *, rate: float = 0.0, until: float = 0.0,
-                 seed: int = 0, goals: Sequence[tuple[Sequence[str], str]] = (),
-                 help_ratio: float = 0.5, tables: Sequence[str] | None = None) -> None:
+    def __init__(
+        self,
+        script: Iterable[Event] = (),
+        *,
+        rate: float = 0.0,
+        until: float = 0.0,
+        seed: int = 0,
+        goals: Sequence[tuple[Sequence[str], str]] = (),
+        help_ratio: float = 0.5,
+        tables: Sequence[str] | None = None,
+    ) -> None:
         if rate < 0:
             raise ValueError(f"rate must be non-negative, got {rate}")
         self.script = sorted(script, key=lambda event: event.time)

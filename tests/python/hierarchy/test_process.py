@@ -11,7 +11,9 @@ from cogbaxter.hierarchy import (
     FiniteSet,
     HierarchyError,
     LanguageError,
+    OfType,
     Policy,
+    PolicyFamily,
     Recorder,
     action_update,
     action_update_node,
@@ -150,3 +152,55 @@ def test_observations_outside_the_language_name_the_connection():
     )
     with pytest.raises(LanguageError, match=r"φ\(world -> top\) gave 7"):
         update(ActiveHierarchy.initial(h))
+
+
+def test_a_policy_family_stands_for_an_infinite_set_of_policies():
+    go_to = PolicyFamily(
+        "go to", lambda target, s: frozenset({2 if s < target else 0}), OfType(int)
+    )
+    assert go_to(3) == go_to(3) and hash(go_to(3)) == hash(go_to(3))
+    assert go_to(3) != go_to(4) and go_to(3) in go_to
+    assert Policy("go to(3)", lambda s: frozenset()) not in go_to
+    with pytest.raises(LanguageError, match="'x' is not in its parameters"):
+        go_to("x")
+    world = counter_world()
+    mover = CognitiveNode(
+        name="mover",
+        initial_belief=0,
+        initial_policy=go_to(0),
+        policies=go_to,
+        select_policy=lambda t: go_to(max(t, default=0)),
+        observation_update=lambda o, s: max(o, default=s),
+    )
+    boss = CognitiveNode(
+        name="boss",
+        initial_belief=0,
+        initial_policy=Policy("want 4", lambda s: frozenset({4})),
+        observation_update=lambda o, s: s,
+    )
+    h = CognitiveHierarchy(
+        [world, mover, boss],
+        world,
+        [
+            Connection("world", "mover", lambda s: frozenset({s}), frozenset),
+            Connection("mover", "boss", None, frozenset),
+        ],
+    )
+    y = ActiveHierarchy.initial(h)
+    for _ in range(4):
+        y = update(y)
+    assert y["mover"].policy == go_to(4)
+    assert y["world"].belief == 4  # two steps of 2, then the mover asks for nothing more
+    assert y["mover"].actions == frozenset({0})
+
+
+def test_a_node_whose_initial_policy_is_outside_its_family_is_refused():
+    family = PolicyFamily("f", lambda p, s: frozenset())
+    with pytest.raises(LanguageError, match=r"initial policy Policy\('stop'\) is not in Π"):
+        CognitiveNode(
+            name="n",
+            initial_belief=0,
+            initial_policy=STOP,
+            policies=family,
+            observation_update=lambda o, s: s,
+        )

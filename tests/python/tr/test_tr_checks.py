@@ -115,8 +115,10 @@ def test_an_action_argument_the_guard_leaves_unbound():
             on(a, _) ~> pickup(left, a, T)
         }
         """)
-    assert error.message == ("variable T in action pickup of rule 1 is not bound by the "
-                             "guard or the procedure's arguments")
+    assert error.message == (
+        "variable T in action pickup of rule 1 is not bound by the "
+        "guard or the procedure's arguments"
+    )
     assert at(error, text, "T)")
 
 
@@ -163,7 +165,8 @@ def test_a_tel_atomic_procedure_that_uses_resources_not_named_in_its_call():
         """)
     assert error.message == (
         "tel_atomic procedure move (rule 2) uses resource shared_table in pickup, which is "
-        "not one of the resources named in its call (Arm)")
+        "not one of the resources named in its call (Arm)"
+    )
     assert at(error, text, "shared_table)", 1)
 
 

@@ -17,8 +17,9 @@ def test_check_prints_ok_and_a_summary(capsys):
 
 def test_check_prints_every_error_with_its_position(tmp_path, capsys):
     bad = tmp_path / "bad.qlg"
-    bad.write_text("tel_percept on(block)\ntel go()\ngo() {\n    on(a, b) ~> fly()\n}\n"
-                   "act hello()\n")
+    bad.write_text(
+        "tel_percept on(block)\ntel go()\ngo() {\n    on(a, b) ~> fly()\n}\nact hello()\n"
+    )
     assert main(["tr", "check", str(bad)]) == 1
     out = capsys.readouterr().out
     assert f"{bad}:1:16: unknown type block" in out
@@ -36,8 +37,19 @@ def test_check_reports_a_missing_file(capsys):
 
 
 def test_run_drives_the_symbolic_world(capsys):
-    status = main(["tr", "run", str(PROGRAMS / "nilsson_tower.qlg"), "--world", "symbolic",
-                   "--task", "makeTower([a, b, c])", "--layout", "left_table:AB/C"])
+    status = main(
+        [
+            "tr",
+            "run",
+            str(PROGRAMS / "nilsson_tower.qlg"),
+            "--world",
+            "symbolic",
+            "--task",
+            "makeTower([a, b, c])",
+            "--layout",
+            "left_table:AB/C",
+        ]
+    )
     out = capsys.readouterr().out
     assert status == 0
     assert "task1: makeTower([a, b, c])" in out

@@ -77,8 +77,17 @@ def program():
 @pytest.fixture
 def agent(program):
     agent = Agent(program)
-    agent.set_percepts(["on_table(a, t1)", "on(b, a)", "on(c, b)", "on_table(d, t2)",
-                        "colour_of(a, red)", "colour_of(b, green)", "colour_of(d, red)"])
+    agent.set_percepts(
+        [
+            "on_table(a, t1)",
+            "on(b, a)",
+            "on(c, b)",
+            "on_table(d, t2)",
+            "colour_of(a, red)",
+            "colour_of(b, green)",
+            "colour_of(d, red)",
+        ]
+    )
     return agent
 
 
@@ -90,7 +99,10 @@ def test_recursive_rules_enumerate_in_order(agent):
     assert values(agent, "above(c, Y)", "Y") == ["b", "a"]
     assert values(agent, "above(X, a)", "X") == ["b", "c"]
     assert {(format_term(s["X"]), format_term(s["Y"])) for s in agent.query("above(X, Y)")} == {
-        ("b", "a"), ("c", "b"), ("c", "a")}
+        ("b", "a"),
+        ("c", "b"),
+        ("c", "a"),
+    }
 
 
 def test_negation_as_failure(agent):
@@ -124,15 +136,15 @@ def test_forall(agent):
 
 
 def test_first_argument_indexing_and_unbound_first_arguments(agent):
-    splits = [(format_term(s["X"]), format_term(s["Y"]))
-              for s in agent.query("app(X, Y, [1, 2])")]
+    splits = [(format_term(s["X"]), format_term(s["Y"])) for s in agent.query("app(X, Y, [1, 2])")]
     assert splits == [("[]", "[1, 2]"), ("[1]", "[2]"), ("[1, 2]", "[]")]
     assert values(agent, "app([1], [2, 3], L)", "L") == ["[1, 2, 3]"]
 
 
 def test_naive_reverse_of_thirty_and_deep_recursion(agent):
     assert values(agent, "numbers(1, 30, L) & nrev(L, R)", "R") == [
-        format_term(make_list(range(30, 0, -1)))]
+        format_term(make_list(range(30, 0, -1)))
+    ]
     (solution,) = agent.query("numbers(1, 1000, L) & nrev(L, R)")
     assert format_term(solution["R"]).startswith("[1000, 999, 998")
 
@@ -176,18 +188,23 @@ def test_membership_and_list_comprehensions(agent):
     assert values(agent, "X in [a, b, c] & clear(X)", "X") == ["c"]
     assert values(agent, "L = [X :: on_table(X, _)]", "L") == ["[d, a]"]
     assert values(agent, "L = [C :: exists B (on_table(B, t1) & colour_of(B, C))]", "L") == [
-        "[red]"]
+        "[red]"
+    ]
     assert values(agent, "L = [N * N :: N in [1, 2, 3] & not N = 2]", "L") == ["[1, 9]"]
     assert values(agent, "N = #[X :: above(X, a)]", "N") == ["2"]
 
 
 def test_list_splits_enumerate_every_way(agent):
-    found = [(format_term(s["B"]), format_term(s["X"]), format_term(s["A"]))
-             for s in agent.query("pair_split([a, b, c], B, X, A)")]
+    found = [
+        (format_term(s["B"]), format_term(s["X"]), format_term(s["A"]))
+        for s in agent.query("pair_split([a, b, c], B, X, A)")
+    ]
     assert found == [("[]", "a", "[b, c]"), ("[a]", "b", "[c]"), ("[a, b]", "c", "[]")]
     # The reference manual's example: [a,b] =? X <> Y::(#Y=1) <> Z has two solutions.
-    old = [(format_term(s["X"]), format_term(s["Y"]), format_term(s["Z"]))
-           for s in agent.query("old_split([a, b], X, Y, Z)")]
+    old = [
+        (format_term(s["X"]), format_term(s["Y"]), format_term(s["Z"]))
+        for s in agent.query("old_split([a, b], X, Y, Z)")
+    ]
     assert old == [("[]", "[a]", "[b]"), ("[a]", "[b]", "[]")]
 
 

@@ -79,9 +79,9 @@ def test_tasks_with_disjoint_resources_run_together(agent):
 def test_waiting_is_fifo_without_queue_jumping(agent):
     agent.start_task("do(j1, left)", "t1")
     agent.react(0.0)
-    agent.start_task("do_both(j2, left, right)", "t2")   # waits: left is taken
+    agent.start_task("do_both(j2, left, right)", "t2")  # waits: left is taken
     agent.react(1.0)
-    agent.start_task("do(j3, right)", "t3")              # right is free, but t2 was first
+    agent.start_task("do(j3, right)", "t3")  # right is free, but t2 was first
     reaction = agent.react(2.0)
     assert actions(reaction)["t3"] == []
     assert [task for task, _ in agent.resources.waiting] == ["t2", "t3"]
@@ -97,7 +97,7 @@ def test_leaving_a_tel_atomic_call_frees_its_resources(agent):
     agent.start_task("do(j1, left)", "t1")
     agent.start_task("do(j2, left)", "t2")
     agent.react(0.0)
-    agent.set_percepts(["abandon(j1)"])         # t1's top rule changes: its call ends
+    agent.set_percepts(["abandon(j1)"])  # t1's top rule changes: its call ends
     reaction = agent.react(1.0)
     assert actions(reaction) == {"t1": [], "t2": ["work(left, j2)"]}
 
@@ -143,10 +143,13 @@ def test_only_tel_start_procedures_start_tasks_when_resources_are_shared(agent):
 
 
 def test_a_program_defined_overlap_replaces_the_default():
-    text = PROGRAM + """
+    text = (
+        PROGRAM
+        + """
 overlapping_resources(R1, R2) <= X in R1 & X in R2
 overlapping_resources(_, _) <= crowded()
 """
+    )
     agent = Agent(load(text, "overlap.qlg"))
     agent.start_task("do(j1, left)", "t1")
     agent.start_task("do(j2, right)", "t2")
@@ -155,13 +158,15 @@ overlapping_resources(_, _) <= crowded()
     agent.set_percepts(["crowded()"])
     agent.react(1.0)
     agent.start_task("do(j3, right)", "t3")
-    assert actions(agent.react(2.0))["t3"] == []     # overlaps by the program's rule
+    assert actions(agent.react(2.0))["t3"] == []  # overlaps by the program's rule
 
 
 def test_without_declared_resources_tel_atomic_calls_exclude_each_other():
     text = PROGRAM.replace("def resource == arm\n", "").replace(
         "tel_start holder(job)\nholder(J) {\n    resources(Other, [left]) & Other \\= J ~> ()\n"
-        "    true ~> ()\n}\n", "")
+        "    true ~> ()\n}\n",
+        "",
+    )
     agent = Agent(load(text, "noresources.qlg"))
     agent.start_task("do(j1, left)", "t1")
     agent.start_task("do(j2, right)", "t2")

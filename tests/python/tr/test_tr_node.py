@@ -46,10 +46,15 @@ def world_node(world):
         w.step(DT, actions)
         return w
 
-    return CognitiveNode(name="world", initial_belief=world, initial_policy=policies[frozenset()],
-                         policies=policies.values(),
-                         select_policy=lambda t: policies[frozenset(t)],
-                         observation_update=lambda o, w: w, action_update=step)
+    return CognitiveNode(
+        name="world",
+        initial_belief=world,
+        initial_policy=policies[frozenset()],
+        policies=policies.values(),
+        select_policy=lambda t: policies[frozenset(t)],
+        observation_update=lambda o, w: w,
+        action_update=step,
+    )
 
 
 def user_node(schedule):
@@ -57,8 +62,9 @@ def user_node(schedule):
     wanted = {}
     for start in sorted(schedule):
         requests = schedule[start]
-        wanted[start] = Policy(f"want {sorted(r.name for r in requests)}",
-                               lambda cycles, r=requests: r)
+        wanted[start] = Policy(
+            f"want {sorted(r.name for r in requests)}", lambda cycles, r=requests: r
+        )
     policies = list(wanted.values())
 
     def choose(cycles):
@@ -66,9 +72,13 @@ def user_node(schedule):
         return wanted[start](cycles)
 
     chooser = Policy("ask for towers", choose)
-    return CognitiveNode(name="user", initial_belief=0, initial_policy=chooser,
-                         policies=[chooser, *policies],
-                         observation_update=lambda o, cycles: cycles + 1)
+    return CognitiveNode(
+        name="user",
+        initial_belief=0,
+        initial_policy=chooser,
+        policies=[chooser, *policies],
+        observation_update=lambda o, cycles: cycles + 1,
+    )
 
 
 def percepts(world):
@@ -79,10 +89,14 @@ def hierarchy(world, schedule):
     program = load_file(PROGRAM)
     tr = tr_node(program, requests=[T1, T2], period=DT)
     nodes = [world_node(world), tr, user_node(schedule)]
-    return CognitiveHierarchy(nodes, "world", [
-        Connection("world", "tr", percepts, frozenset),
-        Connection("tr", "user", lambda belief: frozenset({len(belief.tasks)}), frozenset),
-    ])
+    return CognitiveHierarchy(
+        nodes,
+        "world",
+        [
+            Connection("world", "tr", percepts, frozenset),
+            Connection("tr", "user", lambda belief: frozenset({len(belief.tasks)}), frozenset),
+        ],
+    )
 
 
 def test_a_node_above_asks_for_towers_and_the_tr_node_builds_them():
@@ -134,8 +148,9 @@ def test_a_top_tr_node_runs_its_initial_tasks():
     world = SymbolicWorld({"shared_table": [["A"], ["B"]]})
     program = load_file(PROGRAM)
     tr = tr_node(program, initial=[T1], period=DT)
-    h = CognitiveHierarchy([world_node(world), tr], "world",
-                           [Connection("world", "tr", percepts, frozenset)])
+    h = CognitiveHierarchy(
+        [world_node(world), tr], "world", [Connection("world", "tr", percepts, frozenset)]
+    )
     x = run(ActiveHierarchy.initial(h), 60)
     assert world.tower_built("AB", "left_table")
     assert x.belief("tr").time == pytest.approx(59 * DT)

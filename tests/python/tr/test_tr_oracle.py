@@ -49,18 +49,21 @@ def _reference_chain(levels: list[str]) -> list[str]:
 
 def _resources(agent: Agent) -> dict:
     state = agent.resources
-    return {"running": {task: [format_term(r) for r in res] for task, res in state.running},
-            "waiting": {task: [format_term(r) for r in res] for task, res in state.waiting}}
+    return {
+        "running": {task: [format_term(r) for r in res] for task, res in state.running},
+        "waiting": {task: [format_term(r) for r in res] for task, res in state.waiting},
+    }
 
 
 def _divergence(trace: dict, index: int, agent: Agent, by_task: dict) -> str:
     step = trace["steps"][index]
-    lines = [f"{trace['program']} ({Path(trace['_file']).name}): first divergence at step "
-             f"{index}, t={step['time']}{' (timeout)' if step.get('event') else ''}",
-             f"  percepts: {', '.join(step['percepts'])}"]
+    lines = [
+        f"{trace['program']} ({Path(trace['_file']).name}): first divergence at step "
+        f"{index}, t={step['time']}{' (timeout)' if step.get('event') else ''}",
+        f"  percepts: {', '.join(step['percepts'])}",
+    ]
     for task in sorted(set(step["by_task"]) | set(by_task)):
-        lines.append(f"  {task}: reference {step['by_task'].get(task)} / ours "
-                     f"{by_task.get(task)}")
+        lines.append(f"  {task}: reference {step['by_task'].get(task)} / ours {by_task.get(task)}")
         if task in agent.task_names:
             lines.append(f"    our chain: {' | '.join(_chain_text(agent, task))}")
         reference_chain = step.get("chains", {}).get(task)
@@ -82,8 +85,9 @@ def test_the_interpreter_chooses_the_reference_actions_at_every_step(path):
         agent.set_percepts(step["percepts"])
         reaction = agent.react(step["time"])
         assert not reaction.errors, [str(e) for e in reaction.errors]
-        by_task = {task: [format_term(a) for a in actions]
-                   for task, actions in reaction.actions.items()}
+        by_task = {
+            task: [format_term(a) for a in actions] for task, actions in reaction.actions.items()
+        }
         union = sorted({format_term(a) for a in reaction.action_set})
         chains_agree = all(
             _reference_chain(levels) == _chain_text(agent, task)
@@ -95,7 +99,8 @@ def test_the_interpreter_chooses_the_reference_actions_at_every_step(path):
             ours = _resources(agent)
             expected = step["resources"]
             assert ours == expected and list(ours["waiting"]) == list(expected["waiting"]), (
-                f"{path.name} step {index}: resources {ours}, reference {expected}")
+                f"{path.name} step {index}: resources {ours}, reference {expected}"
+            )
 
 
 def test_every_trace_is_replayed():

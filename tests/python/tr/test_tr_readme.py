@@ -9,11 +9,13 @@ ROOT = Path(__file__).resolve().parents[3]
 
 
 def test_the_tr_language_example_runs_and_prints_what_it_says(monkeypatch):
-    section = (ROOT / "README.md").read_text(encoding="utf-8").split(
-        "## The TR language", 1)[1]
+    section = (ROOT / "README.md").read_text(encoding="utf-8").split("## The TR language", 1)[1]
     code = re.search(r"```python\n(.*?)```", section, re.DOTALL).group(1)
-    expected = [line.split("# ", 1)[1].strip() for line in code.splitlines()
-                if line.startswith("print(") and "# " in line]
+    expected = [
+        line.split("# ", 1)[1].strip()
+        for line in code.splitlines()
+        if line.startswith("print(") and "# " in line
+    ]
     monkeypatch.chdir(ROOT)
     out = io.StringIO()
     with contextlib.redirect_stdout(out):

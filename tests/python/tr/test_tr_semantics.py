@@ -96,12 +96,12 @@ p() {
     agent.start_task("p()", "t")
     agent.set_percepts(["sees(a)", "near(a)"])
     assert acts(agent.react(0.0)) == ["go(a)"]
-    agent.set_percepts(["near(a)"])              # guard false, or_while true: continue
+    agent.set_percepts(["near(a)"])  # guard false, or_while true: continue
     assert acts(agent.react(1.0)) == ["go(a)"]
     assert statuses(agent) == [(2, "continued")]
-    agent.set_percepts(["near(a)", "sees(b)"])   # guard true for b, but a's or_while holds
+    agent.set_percepts(["near(a)", "sees(b)"])  # guard true for b, but a's or_while holds
     assert acts(agent.react(2.0)) == ["go(a)"]
-    agent.set_percepts(["near(a)", "sees(c)"])   # an earlier rule fires
+    agent.set_percepts(["near(a)", "sees(c)"])  # an earlier rule fires
     assert acts(agent.react(3.0)) == ["stop()"]
     agent.set_percepts([])
     assert acts(agent.react(4.0)) == ["turn(a)"]
@@ -124,7 +124,7 @@ inner() {
     agent.start_task("top()", "t")
     agent.set_percepts(["sees(a)", "near(a)"])
     assert acts(agent.react(0.0)) == ["go(a)"]
-    agent.set_percepts(["near(a)", "sees(c)"])   # an earlier rule of inner: committed
+    agent.set_percepts(["near(a)", "sees(c)"])  # an earlier rule of inner: committed
     assert acts(agent.react(1.0)) == ["go(a)"]
     agent.set_percepts(["near(a)", "sees(c)", "ready()"])  # a higher level still wins
     assert acts(agent.react(2.0)) == ["beep()"]
@@ -143,12 +143,12 @@ p() {
     assert acts(agent.react(0.0)) == ["go(b)"]
     assert agent.next_timeout == 5.0
     agent.set_percepts([])
-    assert acts(agent.react(2.0)) == ["go(b)"]       # held by min_time
-    reaction = agent.react(5.0)                       # the timeout falls due
+    assert acts(agent.react(2.0)) == ["go(b)"]  # held by min_time
+    reaction = agent.react(5.0)  # the timeout falls due
     assert reaction.rounds == 1 and acts(reaction) == ["turn(a)"]
     agent.set_percepts(["sees(c)"])
     agent.react(6.0)
-    reaction = agent.react(11.0)                       # expired, guard still true: refire
+    reaction = agent.react(11.0)  # expired, guard still true: refire
     assert statuses(agent) == [(1, "refired")]
     assert agent.next_timeout == 16.0
 
@@ -165,8 +165,15 @@ p() {
     timeline = []
     for now in [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0]:
         timeline.append(acts(agent.react(now)))
-    assert timeline == [["go(c)"], ["go(c)"], ["beep()"], ["beep()"], ["go(c)"], ["go(c)"],
-                        ["beep()"]]
+    assert timeline == [
+        ["go(c)"],
+        ["go(c)"],
+        ["beep()"],
+        ["beep()"],
+        ["go(c)"],
+        ["go(c)"],
+        ["beep()"],
+    ]
     agent.set_percepts(["ready()"])
     assert acts(agent.react(3.5)) == ["go(a)"]
     assert [f.step for f in agent.chain("t")] == [1]
@@ -276,13 +283,16 @@ p(X) {
 
 def test_time_comes_from_an_injected_clock():
     now = [0.0]
-    agent = agent_for("""\
+    agent = agent_for(
+        """\
 tel p()
 p() {
     ready() or_while min_time 1 ~> beep()
     true ~> stop()
 }
-""", clock=lambda: now[0])
+""",
+        clock=lambda: now[0],
+    )
     agent.start_task("p()", "t")
     agent.set_percepts(["ready()"])
     assert acts(agent.react()) == ["beep()"]

@@ -15,7 +15,10 @@ def kinds(text):
 def test_tokens_carry_lines_columns_and_spacing():
     tokens = tokenize("foo(X, 'A b')\n  [1,..T] % note\n\"s\"")
     assert [(tok.text, tok.line, tok.column) for tok in tokens[:3]] == [
-        ("foo", 1, 1), ("(", 1, 4), ("X", 1, 5)]
+        ("foo", 1, 1),
+        ("(", 1, 4),
+        ("X", 1, 5),
+    ]
     assert tokens[1].spaced is False
     quoted = tokens[4]
     assert (quoted.kind, quoted.text, quoted.quoted) == (Kind.ATOM, "A b", True)
@@ -36,7 +39,14 @@ def test_range_is_not_a_float():
 
 def test_longest_symbol_wins():
     assert [text for _, text in kinds("~+> ~> <>? <> =< \\= >>>")] == [
-        "~+>", "~>", "<>?", "<>", "=<", "\\=", ">>>"]
+        "~+>",
+        "~>",
+        "<>?",
+        "<>",
+        "=<",
+        "\\=",
+        ">>>",
+    ]
 
 
 def test_an_unknown_character_is_reported_where_it_is():
@@ -53,8 +63,7 @@ def test_an_unterminated_string_is_reported():
 def test_items_start_at_the_left_margin_and_continue_indented():
     tree, errors = parse("rel p(int)\np(X) <=\n    X > 1 &\n    X < 5\np(7)\n")
     assert not errors
-    assert [type(item).__name__ for item in tree.items] == ["Declaration", "RelRule",
-                                                           "RelRule"]
+    assert [type(item).__name__ for item in tree.items] == ["Declaration", "RelRule", "RelRule"]
 
 
 def test_doc_strings_and_full_stops_are_accepted():
@@ -71,7 +80,8 @@ def test_an_indented_first_item_is_an_error():
 def test_type_definitions():
     tree, errors = parse(
         "def block ::= (1 .. 16)\ndef arm ::= left | right\ndef r ::= res(arm, block)\n"
-        "def loc == arm || block\ndef n ::= 1 | -2 | 3.5\n")
+        "def loc == arm || block\ndef n ::= 1 | -2 | 3.5\n"
+    )
     assert not errors
     bodies = [item.body for item in tree.items]
     assert isinstance(bodies[0], t.TRange) and (bodies[0].low, bodies[0].high) == (1, 16)
@@ -82,8 +92,10 @@ def test_type_definitions():
 
 
 def test_declarations_with_modes_labels_and_results():
-    tree, errors = parse("rel tower(list(block), ?table)\nfun home(A : arm) -> table\n"
-                         "tel_percept on(block, block), holding(arm, block)\n")
+    tree, errors = parse(
+        "rel tower(list(block), ?table)\nfun home(A : arm) -> table\n"
+        "tel_percept on(block, block), holding(arm, block)\n"
+    )
     assert not errors
     rel, fun, percepts = tree.items
     assert [arg.mode for arg in rel.signatures[0].args] == [None, "?"]

@@ -6,18 +6,27 @@ from cogbaxter.world.symbolic import Event, Human, PerceptNames, SymbolicWorld, 
 
 
 def make_world(**config):
-    return SymbolicWorld({"left_table": [["A", "B"]], "shared_table": [["C"]],
-                          "right_table": [["D"]]}, WorldConfig(**config))
+    return SymbolicWorld(
+        {"left_table": [["A", "B"]], "shared_table": [["C"]], "right_table": [["D"]]},
+        WorldConfig(**config),
+    )
 
 
 def test_percepts_describe_the_piles_the_hands_and_the_arms():
     world = make_world()
-    assert sorted(world.percepts()) == sorted([
-        ("on_table", "A", "left_table"), ("on", "B", "A"), ("on_table", "C", "shared_table"),
-        ("on_table", "D", "right_table"), ("over_home", "left"), ("over_home", "right"),
-    ])
-    named = SymbolicWorld({"left_table": [["A"]]},
-                          WorldConfig(names=PerceptNames(on_table="at", over_home=None)))
+    assert sorted(world.percepts()) == sorted(
+        [
+            ("on_table", "A", "left_table"),
+            ("on", "B", "A"),
+            ("on_table", "C", "shared_table"),
+            ("on_table", "D", "right_table"),
+            ("over_home", "left"),
+            ("over_home", "right"),
+        ]
+    )
+    named = SymbolicWorld(
+        {"left_table": [["A"]]}, WorldConfig(names=PerceptNames(on_table="at", over_home=None))
+    )
     assert named.percepts() == [("at", "A", "left_table")]
 
 
@@ -29,10 +38,10 @@ def test_an_action_takes_effect_only_after_its_duration_while_it_is_requested():
     (done,) = world.step(0.5, [pickup])
     assert done.succeeded and world.arms["left"].holding == "B"
     assert ("holding", "left", "B") in world.percepts()
-    assert world.step(5.0, [pickup]) == []      # completed: nothing more to do
+    assert world.step(5.0, [pickup]) == []  # completed: nothing more to do
     world.step(0.5, [("put_on_table", "left", "shared_table")])
     assert ("over_home", "left") not in world.percepts()
-    world.step(0.4, [])                          # abandoned before completion
+    world.step(0.4, [])  # abandoned before completion
     world.step(1.0, [("put_on_block", "left", "C", "shared_table")])
     assert world.support["B"] == ("block", "C")
 
@@ -64,8 +73,9 @@ def test_bad_actions_and_layouts_are_rejected():
     with pytest.raises(ValueError, match="unknown action"):
         world.step(1.0, [("fly", "left", "table")])
     with pytest.raises(ValueError, match="at once"):
-        world.step(1.0, [("put_on_table", "left", "left_table"),
-                         ("put_on_table", "left", "shared_table")])
+        world.step(
+            1.0, [("put_on_table", "left", "left_table"), ("put_on_table", "left", "shared_table")]
+        )
     with pytest.raises(ValueError, match="appears twice"):
         SymbolicWorld({"left_table": [["A"], ["A"]]})
     with pytest.raises(ValueError, match="unknown table"):
@@ -76,8 +86,9 @@ def test_bad_actions_and_layouts_are_rejected():
 
 def test_clashes_over_the_shared_table_are_counted():
     world = SymbolicWorld({"shared_table": [["A"], ["B"]]})
-    world.step(0.5, [("pickup", "left", "A", "shared_table"),
-                     ("pickup", "right", "B", "shared_table")])
+    world.step(
+        0.5, [("pickup", "left", "A", "shared_table"), ("pickup", "right", "B", "shared_table")]
+    )
     assert world.clashes == 1
 
 
@@ -92,12 +103,18 @@ def test_towers_and_piles():
 
 def test_the_human_follows_a_script_and_acts_at_random():
     world = make_world()
-    human = Human([Event(1.0, "move", "B", "shared_table"), Event(2.0, "add", "E", "C"),
-                   Event(3.0, "remove", "D"), Event(3.5, "move", "A", "A")])
+    human = Human(
+        [
+            Event(1.0, "move", "B", "shared_table"),
+            Event(2.0, "add", "E", "C"),
+            Event(3.0, "remove", "D"),
+            Event(3.5, "move", "A", "A"),
+        ]
+    )
     world.step(1.0, [])
     assert human.act(world) == [Event(1.0, "move", "B", "shared_table")]
     world.step(3.0, [])
-    assert [e.kind for e in human.act(world)] == ["add", "remove"]   # the last is impossible
+    assert [e.kind for e in human.act(world)] == ["add", "remove"]  # the last is impossible
     assert world.support["E"] == ("block", "C") and "D" not in world.support
     randomly = Human(rate=2.0, until=10.0, seed=5, tables=["left_table"])
     busy = make_world()
@@ -105,9 +122,8 @@ def test_the_human_follows_a_script_and_acts_at_random():
         busy.step(0.25, [])
         randomly.act(busy)
     assert randomly.log and all(e.time <= 10.0 for e in randomly.log)
-    assert busy.support["C"] == ("table", "shared_table")        # outside its tables
-    helper = Human(rate=1.0, until=100.0, seed=1, goals=[("AB", "left_table")],
-                   help_ratio=1.0)
+    assert busy.support["C"] == ("table", "shared_table")  # outside its tables
+    helper = Human(rate=1.0, until=100.0, seed=1, goals=[("AB", "left_table")], help_ratio=1.0)
     helped = SymbolicWorld({"shared_table": [["A"], ["B"]]})
     while len(helper.log) < 2:
         helped.step(0.5, [])
