@@ -10,4 +10,8 @@ target_link_libraries(cogbaxter_common INTERFACE Eigen3::Eigen)
 
 pybind11_add_module(_core MODULE core_py.cc)
 target_link_libraries(_core PRIVATE cogbaxter_common cogbaxter::warnings)
+add_subdirectory(spatial)
+target_sources(_core PRIVATE spatial/spatial_py.cc)
+target_link_libraries(_core PRIVATE cogbaxter_spatial)
+
 install(TARGETS _core LIBRARY DESTINATION cogbaxter)

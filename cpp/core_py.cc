@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "common/error.h"
+#include "spatial/spatial_py.h"
 
 namespace py = pybind11;
 
@@ -37,6 +38,8 @@ PYBIND11_MODULE(_core, m) {
   // `except cogbaxter.CogbaxterError` catches failures from either side of the boundary.
   const py::object root = py::module_::import("cogbaxter.errors").attr("CogbaxterError");
   py::register_exception<cogbaxter::Error>(m, "Error", root);
+
+  register_spatial(m.def_submodule("spatial", "The Bullet scene of the blocks world."));
 
   m.def("build_info", &build_info,
         "Versions and flags the compiled core was built with, for bug reports.");

@@ -12,3 +12,5 @@ function(cogbaxter_add_gtest module)
   target_compile_definitions(${target} PRIVATE COGBAXTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${target} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 30)
 endfunction()
+
+cogbaxter_add_gtest(spatial SOURCES spatial/test_gripper.cc LIBS cogbaxter_spatial)

@@ -1,0 +1,12 @@
+# The Bullet rigid-body scene (tables, blocks, robot bodies, grippers) and its queries.
+add_library(cogbaxter_spatial STATIC
+  camera.cc
+  gripper.cc
+  pose.cc
+  queries.cc
+  scene.cc
+  specs.cc)
+target_include_directories(cogbaxter_spatial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(cogbaxter_spatial
+  PUBLIC Eigen3::Eigen cogbaxter_common cogbaxter::bullet
+  PRIVATE cogbaxter::warnings)

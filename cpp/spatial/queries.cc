@@ -1,0 +1,215 @@
+// The scene's read-only queries: what rests on what, what touches what, ray casts, camera
+// visibility and the box-scene snapshot.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <utility>
+
+#include "spatial/pose.h"
+#include "spatial/scene.h"
+#include "spatial/scene_impl.h"
+
+namespace cogbaxter::spatial {
+
+using detail::body_of;
+using detail::part_of;
+using Body = detail::Body;
+using Role = detail::Role;
+
+namespace {
+
+// The closest hit along a ray, skipping a given set of objects, remembering which child shape
+// of a compound (a gripper part) it hit.
+struct ClosestHitIgnoring : btCollisionWorld::ClosestRayResultCallback {
+  ClosestHitIgnoring(const btVector3& from, const btVector3& to,
+                     const std::vector<const btCollisionObject*>& ignored)
+      : ClosestRayResultCallback(from, to), ignore(ignored) {}
+
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    const auto* object = static_cast<const btCollisionObject*>(proxy->m_clientObject);
+    if (std::find(ignore.begin(), ignore.end(), object) != ignore.end()) return false;
+    return ClosestRayResultCallback::needsCollision(proxy);
+  }
+
+  btScalar addSingleResult(btCollisionWorld::LocalRayResult& result, bool normal_in_world) override {
+    child = result.m_localShapeInfo ? result.m_localShapeInfo->m_triangleIndex : -1;
+    return ClosestRayResultCallback::addSingleResult(result, normal_in_world);
+  }
+
+  const std::vector<const btCollisionObject*>& ignore;
+  int child = -1;
+};
+
+RayHit cast(const btDiscreteDynamicsWorld& world, const Eigen::Vector3d& p_WorldFrom,
+            const Eigen::Vector3d& p_WorldTo,
+            const std::vector<const btCollisionObject*>& ignore) {
+  const btVector3 from = to_bullet(p_WorldFrom);
+  const btVector3 to = to_bullet(p_WorldTo);
+  ClosestHitIgnoring callback(from, to, ignore);
+  world.rayTest(from, to, callback);
+  RayHit hit;
+  const Body* body = callback.hasHit() ? part_of(callback.m_collisionObject, callback.child)
+                                       : nullptr;
+  if (!body) return hit;
+  hit.hit = true;
+  hit.id = body->id;
+  hit.p_World = from_bullet(callback.m_hitPointWorld);
+  hit.normal = from_bullet(callback.m_hitNormalWorld).normalized();
+  hit.distance = callback.m_closestHitFraction * (p_WorldTo - p_WorldFrom).norm();
+  return hit;
+}
+
+void require_finite(const Eigen::Vector3d& p, const char* name) {
+  if (!p.allFinite()) throw std::invalid_argument(std::string(name) + ": point is not finite");
+}
+
+}  // namespace
+
+std::vector<Support> Scene::supports() const {
+  std::lock_guard lock(impl_->mutex);
+  const Impl& impl = *impl_;
+  const double tolerance = impl.config.contact_tolerance;
+  const double min_vertical = std::cos(impl.config.support_max_tilt);
+  // Keyed by (upper, lower) in scene order, so the result does not depend on manifold order.
+  std::map<std::pair<std::size_t, std::size_t>, Support> found;
+  std::map<const Body*, std::size_t> order;
+  for (std::size_t i = 0; i < impl.bodies.size(); ++i) order[impl.bodies[i].get()] = i;
+  const int manifolds = impl.dispatcher->getNumManifolds();
+  for (int m = 0; m < manifolds; ++m) {
+    const btPersistentManifold* manifold = impl.dispatcher->getManifoldByIndexInternal(m);
+    const Body* a = body_of(manifold->getBody0());
+    const Body* b = body_of(manifold->getBody1());
+    const auto supportable = [](const Body* body) {
+      return body && (body->role == Role::kBlock || body->role == Role::kTable);
+    };
+    if (!supportable(a) || !supportable(b)) continue;
+    if (a->role != Role::kBlock && b->role != Role::kBlock) continue;
+    Eigen::Vector3d normal_sum = Eigen::Vector3d::Zero();  // pointing into body 0
+    double impulse = 0;
+    int points = 0;
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& point = manifold->getContactPoint(p);
+      if (point.getDistance() > tolerance) continue;
+      normal_sum += from_bullet(point.m_normalWorldOnB);
+      impulse += point.m_appliedImpulse;
+      ++points;
+    }
+    if (points == 0) continue;
+    const Eigen::Vector3d normal = normal_sum.normalized();
+    if (std::abs(normal.z()) < min_vertical) continue;
+    // The normal points into body 0: body 0 is on top when it points up.
+    const Body* upper = normal.z() > 0 ? a : b;
+    const Body* lower = normal.z() > 0 ? b : a;
+    if (upper->role != Role::kBlock) continue;  // a table resting on a block
+    Support& support = found[{order[upper], order[lower]}];
+    support.upper = upper->id;
+    support.lower = lower->id;
+    support.normal = normal.z() > 0 ? normal : Eigen::Vector3d(-normal);
+    support.force += impulse / impl.dt;
+  }
+  std::vector<Support> result;
+  result.reserve(found.size());
+  for (auto& entry : found) result.push_back(std::move(entry.second));
+  return result;
+}
+
+std::vector<std::string> Scene::touching(const std::string& id) const {
+  std::lock_guard lock(impl_->mutex);
+  const Impl& impl = *impl_;
+  const Body* body = &impl.find(id);
+  std::vector<const Body*> others;
+  const int manifolds = impl.dispatcher->getNumManifolds();
+  for (int m = 0; m < manifolds; ++m) {
+    const btPersistentManifold* manifold = impl.dispatcher->getManifoldByIndexInternal(m);
+    for (int p = 0; p < manifold->getNumContacts(); ++p) {
+      const btManifoldPoint& point = manifold->getContactPoint(p);
+      if (point.getDistance() > impl.config.contact_tolerance) continue;
+      const Body* a = part_of(manifold->getBody0(), point.m_index0);
+      const Body* b = part_of(manifold->getBody1(), point.m_index1);
+      if (a == body && b) others.push_back(b);
+      if (b == body && a) others.push_back(a);
+    }
+  }
+  std::vector<std::string> ids;
+  for (const auto& candidate : impl.bodies) {
+    if (std::find(others.begin(), others.end(), candidate.get()) != others.end()) {
+      ids.push_back(candidate->id);
+    }
+  }
+  return ids;
+}
+
+RayHit Scene::ray_cast(const Eigen::Vector3d& p_WorldFrom, const Eigen::Vector3d& p_WorldTo,
+                       const std::vector<std::string>& ignore) const {
+  std::lock_guard lock(impl_->mutex);
+  require_finite(p_WorldFrom, "ray_cast: p_WorldFrom");
+  require_finite(p_WorldTo, "ray_cast: p_WorldTo");
+  return cast(*impl_->world, p_WorldFrom, p_WorldTo, impl_->objects_of(ignore));
+}
+
+Visibility Scene::visibility(
+    const Eigen::Matrix4d& X_WorldCamera, const CameraIntrinsics& intrinsics,
+    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& p_World,
+    const std::vector<std::string>& ignore) const {
+  std::lock_guard lock(impl_->mutex);
+  const Eigen::Isometry3d X_WC = checked_pose(X_WorldCamera, "visibility: X_WorldCamera");
+  intrinsics.validate();
+  const auto ignored = impl_->objects_of(ignore);
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  const Eigen::Vector3d p_WorldEye = X_WC.translation();
+  const auto n = static_cast<std::size_t>(p_World.rows());
+  Visibility result;
+  result.status.assign(n, ViewStatus::kOutside);
+  result.uv.assign(2 * n, std::numeric_limits<double>::quiet_NaN());
+  result.occluder.assign(n, std::string());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d p_WorldPoint = p_World.row(static_cast<Eigen::Index>(i)).transpose();
+    if (!p_WorldPoint.allFinite()) {
+      throw std::invalid_argument("visibility: p_World[" + std::to_string(i) + "] is not finite");
+    }
+    const auto uv = intrinsics.project(X_CW * p_WorldPoint);
+    if (!uv) continue;
+    result.uv[2 * i] = uv->x();
+    result.uv[2 * i + 1] = uv->y();
+    if (!intrinsics.in_image(*uv)) continue;
+    const RayHit hit = cast(*impl_->world, p_WorldEye, p_WorldPoint, ignored);
+    const double range = (p_WorldPoint - p_WorldEye).norm();
+    if (hit.hit && hit.distance < range - impl_->config.contact_tolerance) {
+      result.status[i] = ViewStatus::kOccluded;
+      result.occluder[i] = hit.id;
+    } else {
+      result.status[i] = ViewStatus::kVisible;
+    }
+  }
+  return result;
+}
+
+BoxScene Scene::snapshot() const {
+  std::lock_guard lock(impl_->mutex);
+  const auto& bodies = impl_->bodies;
+  BoxScene scene;
+  const std::size_t n = bodies.size();
+  scene.ids.reserve(n);
+  scene.pose.reserve(16 * n);
+  scene.size.reserve(3 * n);
+  scene.color.reserve(3 * n);
+  scene.glyphs.reserve(6 * n);
+  scene.kind.reserve(n);
+  for (const auto& body : bodies) {
+    scene.ids.push_back(body->id);
+    const Eigen::Matrix4d X = impl_->pose_of(*body).matrix();
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) scene.pose.push_back(X(r, c));
+    }
+    scene.size.insert(scene.size.end(), body->size.data(), body->size.data() + 3);
+    scene.color.insert(scene.color.end(), body->color.begin(), body->color.end());
+    scene.glyphs.insert(scene.glyphs.end(), body->glyphs.begin(), body->glyphs.end());
+    scene.kind.push_back(static_cast<std::int32_t>(body->kind));
+  }
+  return scene;
+}
+
+}  // namespace cogbaxter::spatial

@@ -1,0 +1,224 @@
+// The two-finger gripper: grasping aligned and misaligned blocks, releasing, the state the
+// fingers report and the effort reading.
+
+#include <gtest/gtest.h>
+
+#include "common/error.h"
+#include "scene_fixture.h"
+
+namespace cogbaxter::spatial {
+namespace {
+
+using testing::add_table;
+using testing::at;
+using testing::kBlock;
+using testing::position;
+using testing::substeps;
+using testing::top_down;
+
+// Fingertips 1 cm above the table: the fingers cover 4 of the block's 5 cm.
+constexpr double kGraspHeight = 0.01;
+constexpr double kHover = 0.15;
+
+class GripperTest : public ::testing::Test {
+ protected:
+  GripperTest() {
+    add_table(scene);
+    scene.add_block("A", at(0.3, 0, kBlock / 2));
+    scene.step(substeps(scene, 0.5));
+  }
+
+  void move(double x, double y, double z, double seconds) {
+    scene.set_gripper_pose("left", top_down(x, y, z));
+    scene.step(substeps(scene, seconds));
+  }
+
+  // Hover above (x, y), descend, close and lift: the top-down pick-up a controller runs.
+  void pick(double x, double y) {
+    scene.add_gripper("left", top_down(x, y, kHover));
+    move(x, y, kGraspHeight, 0.5);
+    scene.command_gripper("left", true);
+    scene.step(substeps(scene, 0.4));
+    move(x, y, kHover, 0.5);
+  }
+
+  Scene scene;
+};
+
+TEST_F(GripperTest, StartsOpen) {
+  scene.add_gripper("left", top_down(0, 0, kHover));
+  const GripperReading reading = scene.gripper("left");
+  EXPECT_EQ(reading.state, GripperState::kOpen);
+  EXPECT_FALSE(reading.closing);
+  EXPECT_NEAR(reading.gap, 0.030 + 2 * 0.020833, 1e-9);
+  EXPECT_TRUE(reading.held.empty());
+  EXPECT_TRUE(scene.has("left_gripper_palm"));
+  EXPECT_TRUE(scene.has("left_gripper_l_finger"));
+  EXPECT_TRUE(scene.has("left_gripper_r_finger"));
+}
+
+TEST_F(GripperTest, ClosingOnNothingEndsClosedEmpty) {
+  scene.add_gripper("left", top_down(0, 0, kHover));
+  scene.command_gripper("left", true);
+  scene.step(substeps(scene, 0.1));
+  EXPECT_EQ(scene.gripper("left").state, GripperState::kMoving);
+  scene.step(substeps(scene, 0.2));  // a full stroke takes 0.21 s
+  const GripperReading reading = scene.gripper("left");
+  EXPECT_EQ(reading.state, GripperState::kClosedEmpty);
+  EXPECT_NEAR(reading.gap, 0.030, 1e-9);
+  scene.command_gripper("left", false);
+  scene.step(substeps(scene, 0.3));
+  EXPECT_EQ(scene.gripper("left").state, GripperState::kOpen);
+}
+
+TEST_F(GripperTest, AlignedGraspHoldsAndLifts) {
+  pick(0.3, 0);
+  const GripperReading reading = scene.gripper("left");
+  ASSERT_EQ(reading.state, GripperState::kHolding);
+  EXPECT_EQ(reading.held, "A");
+  EXPECT_NEAR(reading.gap, kBlock, 1e-3);
+  // The block rose with the fingers: its centre stays 1.5 cm above the tips.
+  const Eigen::Vector3d p = position(scene, "A");
+  EXPECT_NEAR(p.z(), kHover + kBlock / 2 - kGraspHeight, 3e-3);
+  EXPECT_NEAR(p.x(), 0.3, 3e-3);
+  EXPECT_NEAR(p.y(), 0.0, 3e-3);
+}
+
+TEST_F(GripperTest, HeldBlockFollowsTheHandAcrossTheTable) {
+  pick(0.3, 0);
+  move(0.1, 0.2, kHover, 1.0);
+  // The mount overshoots by a few millimetres when the hand stops, then settles.
+  scene.step(substeps(scene, 0.5));
+  ASSERT_EQ(scene.gripper("left").state, GripperState::kHolding);
+  const Eigen::Vector3d p = position(scene, "A");
+  EXPECT_NEAR(p.x(), 0.1, 3e-3);
+  EXPECT_NEAR(p.y(), 0.2, 3e-3);
+  // Resting in the air, the held block does not fall asleep and stays put.
+  scene.step(substeps(scene, 3.0));
+  EXPECT_TRUE(scene.is_awake("A"));
+  EXPECT_LT((position(scene, "A") - p).norm(), 1e-3);
+}
+
+TEST_F(GripperTest, SmallOffsetIsCentredByTheFingersAndHeld) {
+  // 8 mm off along the closing axis: the first finger to touch pushes the block over.
+  pick(0.3, 0.008);
+  const GripperReading reading = scene.gripper("left");
+  ASSERT_EQ(reading.state, GripperState::kHolding);
+  EXPECT_NEAR(position(scene, "A").y(), 0.008, 2e-3);
+  EXPECT_GT(position(scene, "A").z(), 0.1);
+}
+
+TEST_F(GripperTest, TwoCentimetresOffAlongTheClosingAxisGraspsNothing) {
+  pick(0.3, 0.02);
+  const GripperReading reading = scene.gripper("left");
+  EXPECT_NE(reading.state, GripperState::kHolding);
+  EXPECT_TRUE(reading.held.empty());
+  // The block stayed on (or was knocked about on) the table.
+  scene.step(substeps(scene, 2.0));
+  EXPECT_LT(position(scene, "A").z(), kBlock);
+}
+
+TEST_F(GripperTest, TwoCentimetresOffDiagonallyGraspsNothing) {
+  pick(0.3 + 0.02 * std::sqrt(0.5), 0.02 * std::sqrt(0.5) + 0.006);
+  EXPECT_NE(scene.gripper("left").state, GripperState::kHolding);
+  scene.step(substeps(scene, 2.0));
+  EXPECT_LT(position(scene, "A").z(), kBlock);
+}
+
+TEST_F(GripperTest, OpeningReleasesTheBlockToFallAndSettle) {
+  pick(0.3, 0);
+  move(0.0, 0.0, 0.12, 0.8);
+  scene.step(substeps(scene, 0.5));  // let the mount settle, as a controller waits to stop
+  scene.command_gripper("left", false);
+  scene.step(substeps(scene, 0.3));
+  EXPECT_EQ(scene.gripper("left").state, GripperState::kOpen);
+  scene.step(substeps(scene, 3.0));
+  const Eigen::Vector3d p = position(scene, "A");
+  EXPECT_NEAR(p.z(), kBlock / 2, 1e-3);
+  EXPECT_NEAR(p.x(), 0.0, 0.01);
+  EXPECT_NEAR(p.y(), 0.0, 0.01);
+  const auto supports = scene.supports();
+  ASSERT_EQ(supports.size(), 1u);
+  EXPECT_EQ(supports[0].upper, "A");
+  EXPECT_EQ(supports[0].lower, "table");
+}
+
+TEST_F(GripperTest, EffortIsZeroInFreeAirAndRisesOnContact) {
+  pick(0.3, 0);
+  scene.step(substeps(scene, 0.2));
+  EXPECT_LT(scene.gripper("left").effort.norm(), 0.05);
+
+  // Put down slowly: 2 mm per 1/20 s cycle, reading the effort each cycle.
+  double z = kHover;
+  double first_contact_z = -1;
+  double reading_z = 0;
+  while (z > kGraspHeight - 0.004) {
+    z -= 0.002;
+    move(0.3, 0, z, 0.05);
+    reading_z = scene.gripper("left").effort.z();
+    if (first_contact_z < 0 && reading_z > 0.5) first_contact_z = z;
+    if (z > kGraspHeight + 0.003) {
+      EXPECT_LT(std::abs(reading_z), 0.05) << "effort before contact at tip height " << z;
+    }
+  }
+  // The block meets the table when the tips are at the grasp height again.
+  EXPECT_NEAR(first_contact_z, kGraspHeight, 0.0025);
+  // Pressing 4 mm into the table: the table pushes back on the block, upwards.
+  EXPECT_GT(reading_z, 1.0);
+}
+
+TEST_F(GripperTest, EffortSensesAnEmptyFingerPressingOnABlock) {
+  scene.add_gripper("left", top_down(0.3, 0.032, kHover));
+  move(0.3, 0.032, kBlock + 0.03, 0.5);
+  EXPECT_LT(scene.gripper("left").effort.norm(), 0.05);
+  // The r finger comes down on the block's top face.
+  move(0.3, 0.032, kBlock - 0.002, 0.3);
+  EXPECT_GT(scene.gripper("left").effort.z(), 0.5);
+}
+
+TEST_F(GripperTest, TakingTheHeldBlockLeavesTheFingersClosingOnNothing) {
+  pick(0.3, 0);
+  ASSERT_EQ(scene.gripper("left").state, GripperState::kHolding);
+  scene.move_block("A", at(-0.3, 0, kBlock / 2));
+  scene.step(substeps(scene, 0.3));
+  EXPECT_EQ(scene.gripper("left").state, GripperState::kClosedEmpty);
+  EXPECT_NEAR(position(scene, "A").x(), -0.3, 1e-3);
+}
+
+TEST_F(GripperTest, RemovingTheHeldBlockLeavesTheFingersClosingOnNothing) {
+  pick(0.3, 0);
+  scene.remove("A");
+  scene.step(substeps(scene, 0.3));
+  EXPECT_EQ(scene.gripper("left").state, GripperState::kClosedEmpty);
+}
+
+TEST_F(GripperTest, TeleportingTheHandCarriesTheHeldBlock) {
+  pick(0.3, 0);
+  scene.set_gripper_pose("left", top_down(-0.2, 0.1, 0.2), /*teleport=*/true);
+  EXPECT_NEAR(position(scene, "A").x(), -0.2, 2e-3);
+  scene.step(substeps(scene, 0.5));
+  EXPECT_EQ(scene.gripper("left").held, "A");
+  EXPECT_NEAR(position(scene, "A").z(), 0.2 + kBlock / 2 - kGraspHeight, 3e-3);
+}
+
+TEST_F(GripperTest, ErrorsNameTheArm) {
+  scene.add_gripper("left", top_down(0, 0, kHover));
+  EXPECT_THROW(scene.add_gripper("left", top_down(0, 0, kHover)), Error);
+  try {
+    scene.gripper("right");
+    FAIL() << "no gripper on the right arm";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'right'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(scene.command_gripper("middle", true), Error);
+  EXPECT_THROW(scene.remove("left_gripper_palm"), Error);
+  Eigen::Matrix<double, 1, 16, Eigen::RowMajor> pose;
+  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(pose.data()) = Eigen::Matrix4d::Identity();
+  EXPECT_THROW(scene.set_robot_body_poses({"left_gripper_l_finger"}, pose), Error);
+  GripperSpec narrow;
+  narrow.palm_size.y() = 0.05;
+  EXPECT_THROW(scene.add_gripper("right", top_down(0, 0, kHover), narrow), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cogbaxter::spatial
