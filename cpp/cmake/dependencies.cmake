@@ -9,7 +9,8 @@
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
-find_package(pybind11 2.13 CONFIG REQUIRED)
+# 3.0 for py::native_enum: C++ enums bound as Python enum.IntEnum.
+find_package(pybind11 3.0 CONFIG REQUIRED)
 
 pkg_check_modules(COGBAXTER_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
 pkg_check_modules(COGBAXTER_URDFDOM REQUIRED IMPORTED_TARGET urdfdom)

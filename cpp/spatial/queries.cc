@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include <BulletCollision/NarrowPhaseCollision/btRaycastCallback.h>
+
 #include "spatial/pose.h"
 #include "spatial/scene.h"
 #include "spatial/scene_impl.h"
@@ -26,7 +28,10 @@ namespace {
 struct ClosestHitIgnoring : btCollisionWorld::ClosestRayResultCallback {
   ClosestHitIgnoring(const btVector3& from, const btVector3& to,
                      const std::vector<const btCollisionObject*>& ignored)
-      : ClosestRayResultCallback(from, to), ignore(ignored) {}
+      : ClosestRayResultCallback(from, to), ignore(ignored) {
+    // Bullet's default sub-simplex cast stops millimetres short of a box's face; GJK does not.
+    m_flags |= btTriangleRaycastCallback::kF_UseGjkConvexCastRaytest;
+  }
 
   bool needsCollision(btBroadphaseProxy* proxy) const override {
     const auto* object = static_cast<const btCollisionObject*>(proxy->m_clientObject);

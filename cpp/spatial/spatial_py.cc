@@ -6,6 +6,7 @@
 #include "spatial/spatial_py.h"
 
 #include <pybind11/eigen.h>
+#include <pybind11/native_enum.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -107,25 +108,30 @@ std::string format_vector(const Eigen::Vector3d& v) {
 }
 
 void bind_enums(py::module_& m) {
-  py::enum_<BodyKind>(m, "BodyKind", py::arithmetic(),
-                      "What a box of the box scene is (the values of BoxScene.kind).")
+  py::native_enum<BodyKind>(m, "BodyKind", "enum.IntEnum",
+                            "What a box of the box scene is (the values of BoxScene.kind).")
       .value("BLOCK", BodyKind::kBlock)
       .value("TABLE", BodyKind::kTable)
       .value("ROBOT", BodyKind::kRobot)
-      .value("HAND", BodyKind::kHand);
-  py::enum_<Shape>(m, "Shape", "Collision shape of a robot body.")
+      .value("HAND", BodyKind::kHand)
+      .finalize();
+  py::native_enum<Shape>(m, "Shape", "enum.IntEnum", "Collision shape of a robot body.")
       .value("BOX", Shape::kBox)
-      .value("CYLINDER", Shape::kCylinder, "along the body's z axis; size = (d, d, length)");
-  py::enum_<GripperState>(m, "GripperState", "What a gripper's fingers are doing.")
+      .value("CYLINDER", Shape::kCylinder, "along the body's z axis; size = (d, d, length)")
+      .finalize();
+  py::native_enum<GripperState>(m, "GripperState", "enum.IntEnum",
+                                "What a gripper's fingers are doing.")
       .value("OPEN", GripperState::kOpen, "commanded open and fully open")
       .value("MOVING", GripperState::kMoving, "fingers travelling")
       .value("CLOSED_EMPTY", GripperState::kClosedEmpty, "closed all the way on nothing")
-      .value("HOLDING", GripperState::kHolding, "both fingers pressing on the same block");
-  py::enum_<ViewStatus>(m, "ViewStatus", py::arithmetic(),
-                        "Whether a camera sees a point (the values of Visibility.status).")
+      .value("HOLDING", GripperState::kHolding, "both fingers pressing on the same block")
+      .finalize();
+  py::native_enum<ViewStatus>(m, "ViewStatus", "enum.IntEnum",
+                              "Whether a camera sees a point (the values of Visibility.status).")
       .value("VISIBLE", ViewStatus::kVisible, "on the image, nothing in the way")
       .value("OUTSIDE", ViewStatus::kOutside, "behind the camera or off the image")
-      .value("OCCLUDED", ViewStatus::kOccluded, "on the image, another body in the way");
+      .value("OCCLUDED", ViewStatus::kOccluded, "on the image, another body in the way")
+      .finalize();
 }
 
 void bind_settings(py::module_& m) {
@@ -271,9 +277,9 @@ void bind_results(py::module_& m) {
           "X_WorldGripper", [](const GripperReading& r) { return Eigen::Matrix4d(r.X_WorldGripper); },
           "the tip frame's pose")
       .def("__repr__", [](const GripperReading& r) {
-        static const char* names[] = {"OPEN", "MOVING", "CLOSED_EMPTY", "HOLDING"};
         std::ostringstream out;
-        out << "GripperReading(state=" << names[static_cast<int>(r.state)];
+        out << "GripperReading(state="
+            << std::string(py::str(py::cast(r.state).attr("name")));
         if (!r.held.empty()) out << ", held='" << r.held << "'";
         out << ", gap=" << r.gap << ", effort=" << format_vector(r.effort) << ")";
         return out.str();

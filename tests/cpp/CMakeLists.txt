@@ -13,4 +13,5 @@ function(cogbaxter_add_gtest module)
   gtest_discover_tests(${target} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 30)
 endfunction()
 
-cogbaxter_add_gtest(spatial SOURCES spatial/test_gripper.cc LIBS cogbaxter_spatial)
+cogbaxter_add_gtest(spatial SOURCES spatial/test_scene.cc spatial/test_gripper.cc
+                    spatial/test_queries.cc LIBS cogbaxter_spatial)

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <string>
+#include <vector>
 
 #include "spatial/scene.h"
 
@@ -42,6 +43,16 @@ inline void add_tower(Scene& scene, const std::string& letters, double x, double
   for (std::size_t i = 0; i < letters.size(); ++i) {
     scene.add_block(std::string(1, letters[i]), at(x, y, kBlock / 2 + kBlock * i), spec);
   }
+}
+
+/// Poses as the rows of a batch, each a row-major 4x4 (what set_robot_body_poses takes).
+inline Eigen::Matrix<double, Eigen::Dynamic, 16, Eigen::RowMajor> rows(
+    const std::vector<Eigen::Matrix4d>& poses) {
+  Eigen::Matrix<double, Eigen::Dynamic, 16, Eigen::RowMajor> out(poses.size(), 16);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.row(i).data()) = poses[i];
+  }
+  return out;
 }
 
 inline Eigen::Vector3d position(const Scene& scene, const std::string& id) {

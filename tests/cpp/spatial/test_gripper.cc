@@ -212,9 +212,9 @@ TEST_F(GripperTest, ErrorsNameTheArm) {
   }
   EXPECT_THROW(scene.command_gripper("middle", true), Error);
   EXPECT_THROW(scene.remove("left_gripper_palm"), Error);
-  Eigen::Matrix<double, 1, 16, Eigen::RowMajor> pose;
-  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(pose.data()) = Eigen::Matrix4d::Identity();
-  EXPECT_THROW(scene.set_robot_body_poses({"left_gripper_l_finger"}, pose), Error);
+  EXPECT_THROW(scene.set_robot_body_poses({"left_gripper_l_finger"},
+                                          testing::rows({Eigen::Matrix4d::Identity()})),
+               Error);
   GripperSpec narrow;
   narrow.palm_size.y() = 0.05;
   EXPECT_THROW(scene.add_gripper("right", top_down(0, 0, kHover), narrow), std::invalid_argument);
