@@ -372,11 +372,13 @@ void Scene::Impl::step(int substeps) {
     gripper->effort_sum.setZero();
     gripper->effort_samples = 0;
   }
-  std::vector<Body*> moving;
+  std::vector<Body*>& moving = moving_scratch;
+  moving.clear();
   for (Body* body : robot_bodies) {
     if (!same_pose(body->X_start, body->X_target)) moving.push_back(body);
   }
-  std::vector<GripperContacts> contacts(grippers.size());
+  std::vector<GripperContacts>& contacts = contacts_scratch;
+  contacts.resize(grippers.size());
   for (int k = 1; k <= substeps; ++k) {
     const double s = static_cast<double>(k) / substeps;
     for (Body* body : moving) {

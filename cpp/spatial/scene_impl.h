@@ -137,6 +137,10 @@ struct Scene::Impl {
   void scan_gripper_contacts(std::vector<GripperContacts>& out) const;
   void gripper_after_substep(Gripper& gripper, const GripperContacts& contacts);
 
+  // Reused by step() so that stepping does not allocate once the scene is built.
+  std::vector<Body*> moving_scratch;
+  std::vector<GripperContacts> contacts_scratch;
+
   void step(int substeps);
 };
 

@@ -143,6 +143,21 @@ TEST(Scene, OverhangingBlockFallsEvenWithSleeping) {
   EXPECT_NEAR(position(stable, "B").z(), kBlock * 1.5, 1e-3);
 }
 
+TEST(Scene, OverlappingBlocksArePushedApartGently) {
+  // The mind's eye adds blocks where noisy sightings put them, overlaps included.
+  Scene scene;
+  add_table(scene);
+  scene.add_block("A", at(0, 0, kBlock / 2));
+  scene.add_block("B", at(0.04, 0, kBlock / 2));  // 1 cm into A
+  scene.add_block("C", at(0, 0, 0.06));           // 1.5 cm into A, from above
+  scene.step(substeps(scene, 2.0));
+  EXPECT_NEAR(position(scene, "A").z(), kBlock / 2, 1e-3);
+  EXPECT_NEAR(position(scene, "B").z(), kBlock / 2, 1e-3);
+  EXPECT_NEAR(position(scene, "C").z(), kBlock * 1.5, 1e-3);
+  EXPECT_LT((position(scene, "B") - Eigen::Vector3d(0.04, 0, kBlock / 2)).norm(), 0.04);
+  EXPECT_LT((position(scene, "C").head<2>()).norm(), 0.02);
+}
+
 TEST(Scene, RemovingTheBottomOfASleepingTowerWakesItAndItFalls) {
   Scene scene;
   add_table(scene);
