@@ -1,13 +1,15 @@
 """Bullet scene throughput: physics substeps per second at 240 Hz for 6, 12 and 50 blocks.
 
-Each scene (towers, or blocks scattered on a table) is timed under three settings, interleaved
-so that all three see the same machine load:
+Each scene (towers, or blocks scattered on a table) is timed under four settings, interleaved
+so that all see the same machine load:
 
 - baseline: Bullet's default solver mode (one friction direction, no caching), never sleeping;
 - stacking: cogbaxter's solver mode (two friction directions with caching), never sleeping,
   i.e. the cost when every block is moving;
 - default: stacking plus sleeping of settled blocks, the scene as shipped, timed from the
-  moment the blocks are placed (they settle and sleep after about two seconds).
+  moment the blocks are placed (they settle and sleep after about two seconds);
+- settled: the same scene timed after 4 untimed seconds, once every block that can sleep
+  does: the usual state of the world between manipulations, and of the mind's eye.
 
 A last scene adds what the simulated world moves every 1/20 s: two grippers and 16 arm links
 posed from outside, with one step() call per camera cycle. Figures are medians over repeats
@@ -36,7 +38,11 @@ def settings(iterations: int) -> dict[str, SceneConfig]:
         "baseline": SceneConfig(stacking_solver=False, sleeping=False),
         "stacking": SceneConfig(sleeping=False, solver_iterations=iterations),
         "default": SceneConfig(solver_iterations=iterations),
+        "settled": SceneConfig(solver_iterations=iterations),
     }
+
+
+SETTLE_SECONDS = 4.0
 
 
 def at(x: float, y: float, z: float) -> np.ndarray:
@@ -118,7 +124,12 @@ class Arms:
 
 
 def steps_per_second(
-    build: Callable[[Scene], None], config: SceneConfig, seconds: float, with_arms: bool
+    build: Callable[[Scene], None],
+    config: SceneConfig,
+    seconds: float,
+    *,
+    with_arms: bool,
+    settle: bool,
 ) -> float:
     scene = Scene(config)
     build(scene)
@@ -126,12 +137,16 @@ def steps_per_second(
     if with_arms:
         arms = Arms(scene)
         cycle = RATE // 20
+        for _ in range(round(SETTLE_SECONDS * 20) if settle else 0):
+            arms.cycle(cycle)
         start = time.perf_counter()
         for _ in range(substeps // cycle):
             arms.cycle(cycle)
         elapsed = time.perf_counter() - start
         assert scene.gripper("left").state == GripperState.CLOSED_EMPTY
         return (substeps // cycle) * cycle / elapsed
+    if settle:
+        scene.step(round(SETTLE_SECONDS * RATE))
     start = time.perf_counter()
     scene.step(substeps)
     return substeps / (time.perf_counter() - start)
@@ -156,7 +171,10 @@ def measure(
     figures: dict[str, list[float]] = {s: [] for s in configs}
     for _ in range(repeats):  # interleaved, so every setting sees the same machine load
         for setting, config in configs.items():
-            figures[setting].append(steps_per_second(build, config, seconds, with_arms))
+            settle = setting == "settled"
+            figures[setting].append(
+                steps_per_second(build, config, seconds, with_arms=with_arms, settle=settle)
+            )
     base = statistics.median(figures["baseline"])
     print(f"{name} ({seconds:g} simulated s, median of {repeats})")
     for setting, values in figures.items():

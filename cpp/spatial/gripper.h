@@ -47,8 +47,9 @@ struct GripperSpec {
   double mount_damping = 110.0;  ///< N s/m: about critical for the default mass and stiffness
   Rgb color{70, 70, 75};
 
-  /// @throws std::invalid_argument naming the first field that is not positive and finite,
-  ///   or a palm narrower than the open fingers.
+  /// Defined with the other specifications' checks, in specs.cc.
+  /// @throws std::invalid_argument naming the first field out of range, or a palm narrower
+  ///   than the open fingers.
   void validate() const;
 
   /// Inner-face gap (m) at `travel` (m per finger).

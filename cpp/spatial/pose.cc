@@ -10,6 +10,10 @@ Eigen::Isometry3d checked_pose(const Eigen::Matrix4d& X, const char* name) {
   if (!X.allFinite()) {
     throw std::invalid_argument(std::string(name) + ": pose has a non-finite element");
   }
+  // Beyond a kilometre single-precision Bullet cannot place a 5 cm block to a millimetre.
+  if (X.topRightCorner<3, 1>().cwiseAbs().maxCoeff() > 1000) {
+    throw std::invalid_argument(std::string(name) + ": position is more than 1 km from the origin");
+  }
   const Eigen::RowVector4d bottom = X.row(3);
   if ((bottom - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
     throw std::invalid_argument(std::string(name) + ": last row of a pose must be (0, 0, 0, 1)");

@@ -10,7 +10,8 @@
 namespace cogbaxter::spatial {
 
 /// Returns `X` as an isometry after checking it is a proper rigid transform: last row exactly
-/// (0, 0, 0, 1) (to 1e-9), rotation orthonormal (to 1e-6) with determinant +1, all finite.
+/// (0, 0, 0, 1) (to 1e-9), rotation orthonormal (to 1e-6) with determinant +1, all finite, and
+/// the position within 1 km of the origin.
 /// @throws std::invalid_argument naming `name` and what is wrong.
 Eigen::Isometry3d checked_pose(const Eigen::Matrix4d& X, const char* name);
 

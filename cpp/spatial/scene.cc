@@ -89,7 +89,10 @@ Scene::Impl::Impl(const SceneConfig& c) : config(c) {
   dt = 1.0 / config.substep_rate;
   collision_config = std::make_unique<btDefaultCollisionConfiguration>();
   dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
-  broadphase = std::make_unique<btDbvtBroadphase>();
+  // Sweep and prune over a 20 m box rather than Bullet's default dynamic AABB tree: the tree
+  // pads every box by 5 cm, which joins blocks a hand's breadth apart into one simulation
+  // island, so one wobbling block would keep a whole table of blocks awake.
+  broadphase = std::make_unique<btAxisSweep3>(btVector3(-10, -10, -10), btVector3(10, 10, 10));
   solver = std::make_unique<btSequentialImpulseConstraintSolver>();
   world = std::make_unique<btDiscreteDynamicsWorld>(dispatcher.get(), broadphase.get(),
                                                     solver.get(), collision_config.get());
@@ -387,6 +390,14 @@ void Scene::Impl::step(int substeps) {
     for (auto& gripper : grippers) gripper_before_substep(*gripper, s);
     world->stepSimulation(static_cast<btScalar>(dt), 0, static_cast<btScalar>(dt));
     time += dt;
+    for (const auto& body : bodies) {
+      btRigidBody* rb = body->body.get();
+      if (body->role == Role::kBlock && rb->isActive() &&
+          rb->getWorldTransform().getOrigin().z() < config.fall_limit) {
+        zero_velocity(*rb);
+        rb->forceActivationState(DISABLE_SIMULATION);
+      }
+    }
     if (grippers.empty()) continue;
     for (auto& c : contacts) {
       c.pressed[0].clear();
@@ -476,7 +487,7 @@ void Scene::move_block(const std::string& id, const Eigen::Matrix4d& X_WorldBloc
   btRigidBody& rb = *block.body;
   impl_->wake_around(rb);
   impl_->teleport(rb, X);
-  rb.activate(true);
+  impl_->enable_sleep(rb);  // also revives a block parked below the fall limit
   impl_->wake_around(rb);
 }
 

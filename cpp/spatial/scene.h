@@ -50,6 +50,9 @@ struct SceneConfig {
   /// Largest angle (rad) between a support contact's normal and vertical for the contact to
   /// count as one body resting on another.
   double support_max_tilt = 0.35;
+  /// Height (m, along z of W) below which a falling block has left the scene: it is stopped
+  /// there and simulated no more until moved. The scene spans +-10 m about W's origin.
+  double fall_limit = -5.0;
 
   /// @throws std::invalid_argument naming the first field out of range.
   void validate() const;
@@ -104,7 +107,7 @@ struct Support {
   std::string upper;
   std::string lower;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< contact normal, pointing into upper
-  double force = 0;  ///< normal force (N) in the last solved substep; 0 once both sleep
+  double force = 0;  ///< normal force (N) as last solved (kept while both sleep)
 };
 
 /// The first body a ray meets; `hit` false (and the rest meaningless) if it meets none.
@@ -219,7 +222,8 @@ class Scene {
   /// The current pose of any body.
   /// @throws cogbaxter::Error if `id` is unknown.
   Eigen::Matrix4d pose(const std::string& id) const;
-  /// Whether a block is awake (false once it has settled and fallen asleep).
+  /// Whether a block is awake (false once it has settled and fallen asleep, or fallen below
+  /// the fall limit).
   /// @throws cogbaxter::Error if `id` is unknown or not a block.
   bool is_awake(const std::string& id) const;
 

@@ -140,7 +140,8 @@ void bind_settings(py::module_& m) {
                           "measured for Bullet 3.24 with 5 cm cubes.")
       .def(py::init([](double substep_rate, int solver_iterations, bool stacking_solver,
                        bool sleeping, double sleep_linear_velocity, double sleep_angular_velocity,
-                       double gravity, double contact_tolerance, double support_max_tilt) {
+                       double gravity, double contact_tolerance, double support_max_tilt,
+                       double fall_limit) {
              SceneConfig c;
              c.substep_rate = substep_rate;
              c.solver_iterations = solver_iterations;
@@ -151,6 +152,7 @@ void bind_settings(py::module_& m) {
              c.gravity = gravity;
              c.contact_tolerance = contact_tolerance;
              c.support_max_tilt = support_max_tilt;
+             c.fall_limit = fall_limit;
              c.validate();
              return c;
            }),
@@ -163,6 +165,7 @@ void bind_settings(py::module_& m) {
            py::arg("gravity") = SceneConfig().gravity,
            py::arg("contact_tolerance") = SceneConfig().contact_tolerance,
            py::arg("support_max_tilt") = SceneConfig().support_max_tilt,
+           py::arg("fall_limit") = SceneConfig().fall_limit,
            "Raises ValueError for a setting out of range.")
       .def_readonly("substep_rate", &SceneConfig::substep_rate, "physics substeps per second (Hz)")
       .def_readonly("solver_iterations", &SceneConfig::solver_iterations)
@@ -175,7 +178,9 @@ void bind_settings(py::module_& m) {
       .def_readonly("contact_tolerance", &SceneConfig::contact_tolerance,
                     "separation (m) up to which bodies touch")
       .def_readonly("support_max_tilt", &SceneConfig::support_max_tilt,
-                    "largest tilt (rad) of a supporting contact normal from vertical");
+                    "largest tilt (rad) of a supporting contact normal from vertical")
+      .def_readonly("fall_limit", &SceneConfig::fall_limit,
+                    "z (m) below which a falling block is stopped: it left the scene");
 
   py::class_<GripperSpec>(
       m, "GripperSpec",

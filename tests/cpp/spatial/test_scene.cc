@@ -158,6 +158,24 @@ TEST(Scene, OverlappingBlocksArePushedApartGently) {
   EXPECT_LT((position(scene, "C").head<2>()).norm(), 0.02);
 }
 
+TEST(Scene, BlockFallingOffTheTableStopsAtTheFallLimit) {
+  Scene scene;
+  add_table(scene);
+  scene.add_block("A", at(0.7, 0, 0.2));  // beyond the table's edge at x = 0.6
+  scene.step(substeps(scene, 2.0));
+  EXPECT_FALSE(scene.is_awake("A"));
+  const double z = position(scene, "A").z();
+  EXPECT_LT(z, scene.config().fall_limit);
+  EXPECT_GT(z, scene.config().fall_limit - 0.1);  // stopped within a substep of the limit
+  scene.step(substeps(scene, 2.0));
+  EXPECT_DOUBLE_EQ(position(scene, "A").z(), z);
+  // Put back on the table it is a block like any other.
+  scene.move_block("A", at(0, 0, 0.1));
+  EXPECT_TRUE(scene.is_awake("A"));
+  scene.step(substeps(scene, 1.0));
+  EXPECT_NEAR(position(scene, "A").z(), kBlock / 2, 1e-3);
+}
+
 TEST(Scene, RemovingTheBottomOfASleepingTowerWakesItAndItFalls) {
   Scene scene;
   add_table(scene);
