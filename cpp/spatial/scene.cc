@@ -583,6 +583,16 @@ void Scene::add_gripper(const std::string& arm, const Eigen::Matrix4d& X_WorldGr
   require_id(arm, "add_gripper");
   const Eigen::Isometry3d X = checked_pose(X_WorldGripper, "add_gripper: X_WorldGripper");
   spec.validate();
+  // Bullet silently softens a spring it cannot step stably (natural frequency above a quarter
+  // of the substep rate); say so instead.
+  const double max_stiffness = spec.mass * std::pow(impl_->config.substep_rate / 4, 2);
+  if (spec.mount_stiffness > max_stiffness) {
+    throw std::invalid_argument(
+        "add_gripper: mount_stiffness " + std::to_string(spec.mount_stiffness) +
+        " N/m is too stiff to step at " + std::to_string(impl_->config.substep_rate) +
+        " Hz with mass " + std::to_string(spec.mass) + " kg (at most " +
+        std::to_string(max_stiffness) + " N/m: raise the mass or the substep rate)");
+  }
   for (const auto& gripper : impl_->grippers) {
     if (gripper->arm == arm) throw Error("spatial scene: arm '" + arm + "' already has a gripper");
   }

@@ -12,8 +12,11 @@
 //  - robot bodies: kinematic boxes or cylinders posed from outside (arm links, the human's hand),
 //    moving at constant velocity to a target pose over the substeps of one step() call, so that
 //    what they hit sees an honest velocity;
-//  - grippers: one per arm, a palm and two fingers posed from outside by the tip frame, driven
-//    open and closed by the scene itself (see gripper.h).
+//  - grippers: one per arm, a palm and two fingers forming one dynamic body that hangs on a
+//    spring mount from a tip pose set from outside, opened and closed by the scene itself
+//    (see gripper.h).
+// Robot bodies and grippers collide with blocks and (grippers only) tables, never with each
+// other: an arm's links cannot fight its own gripper. The scene spans +-10 m about W's origin.
 //
 // Stepping follows the stacking settings measured for Bullet 3.24 with 5 cm cubes: fixed
 // 240 Hz substeps, two friction directions with direction caching, and sleeping of settled
@@ -189,7 +192,8 @@ class Scene {
   /// fingers are bodies named `<arm>_gripper_palm`, `<arm>_gripper_l_finger` and
   /// `<arm>_gripper_r_finger`.
   /// @throws cogbaxter::Error if the arm has a gripper or a part's id is taken.
-  /// @throws std::invalid_argument for an empty arm name, a non-rigid pose or bad geometry.
+  /// @throws std::invalid_argument for an empty arm name, a non-rigid pose, an invalid spec or
+  ///   a mount stiffer than mass * (substep_rate / 4)^2 (Bullet cannot step it stably).
   void add_gripper(const std::string& arm, const Eigen::Matrix4d& X_WorldGripper,
                    const GripperSpec& spec = GripperSpec());
 

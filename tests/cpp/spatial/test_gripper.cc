@@ -167,6 +167,30 @@ TEST_F(GripperTest, EffortIsZeroInFreeAirAndRisesOnContact) {
   EXPECT_GT(reading_z, 1.0);
 }
 
+TEST_F(GripperTest, PressingHarderThanTheGripHoldsMakesTheBlockSlip) {
+  pick(0.3, 0);
+  move(0.3, 0, 0.05, 0.5);
+  scene.step(substeps(scene, 0.3));
+  const auto centre_above_tips = [&] {
+    return position(scene, "A").z() - scene.gripper("left").X_WorldGripper(2, 3);
+  };
+  const double before = centre_above_tips();
+  EXPECT_NEAR(before, kBlock / 2 - kGraspHeight, 1e-3);
+  // 12 mm past contact: the mount pushes with about 36 N, below the 40 N the grip holds.
+  move(0.3, 0, kGraspHeight - 0.012, 0.5);
+  EXPECT_NEAR(centre_above_tips(), before, 1e-3);
+  // 20 mm past: the block slides up between the fingers, which keep holding it.
+  move(0.3, 0, kGraspHeight - 0.020, 0.5);
+  const GripperReading pressed = scene.gripper("left");
+  EXPECT_EQ(pressed.state, GripperState::kHolding);
+  EXPECT_GT(pressed.effort.z(), 38.0);
+  EXPECT_GT(centre_above_tips(), before + 0.004);
+  const double slipped = centre_above_tips();
+  move(0.3, 0, kHover, 0.5);
+  EXPECT_EQ(scene.gripper("left").held, "A");
+  EXPECT_NEAR(centre_above_tips(), slipped, 1.5e-3);
+}
+
 TEST_F(GripperTest, EffortSensesAnEmptyFingerPressingOnABlock) {
   scene.add_gripper("left", top_down(0.3, 0.032, kHover));
   move(0.3, 0.032, kBlock + 0.03, 0.5);
@@ -218,6 +242,11 @@ TEST_F(GripperTest, ErrorsNameTheArm) {
   GripperSpec narrow;
   narrow.palm_size.y() = 0.05;
   EXPECT_THROW(scene.add_gripper("right", top_down(0, 0, kHover), narrow), std::invalid_argument);
+  GripperSpec stiff;
+  stiff.mount_stiffness = 4000;  // above 1 kg * (240 Hz / 4)^2 = 3600 N/m
+  EXPECT_THROW(scene.add_gripper("right", top_down(0, 0, kHover), stiff), std::invalid_argument);
+  stiff.mass = 2;
+  EXPECT_NO_THROW(scene.add_gripper("right", top_down(0, 0, kHover), stiff));
 }
 
 }  // namespace
