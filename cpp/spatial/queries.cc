@@ -23,8 +23,40 @@ using Role = detail::Role;
 
 namespace {
 
-// The closest hit along a ray, skipping a given set of objects, remembering which child shape
-// of a compound (a gripper part) it hit.
+// Whether `p_World` lies inside `shape` posed at `X_WorldShape` (the scene's shapes: boxes,
+// z-axis cylinders and the grippers' compounds of boxes).
+bool contains(const btCollisionShape& shape, const btTransform& X_WorldShape,
+              const btVector3& p_World) {
+  const btVector3 p = X_WorldShape.invXform(p_World);
+  switch (shape.getShapeType()) {
+    case BOX_SHAPE_PROXYTYPE: {
+      const btVector3 half = static_cast<const btBoxShape&>(shape).getHalfExtentsWithMargin();
+      return std::abs(p.x()) < half.x() && std::abs(p.y()) < half.y() &&
+             std::abs(p.z()) < half.z();
+    }
+    case CYLINDER_SHAPE_PROXYTYPE: {
+      const btVector3 half = static_cast<const btCylinderShape&>(shape).getHalfExtentsWithMargin();
+      return p.x() * p.x() + p.y() * p.y() < half.x() * half.x() && std::abs(p.z()) < half.z();
+    }
+    case COMPOUND_SHAPE_PROXYTYPE: {
+      const auto& compound = static_cast<const btCompoundShape&>(shape);
+      for (int i = 0; i < compound.getNumChildShapes(); ++i) {
+        if (contains(*compound.getChildShape(i), X_WorldShape * compound.getChildTransform(i),
+                     p_World)) {
+          return true;
+        }
+      }
+      return false;
+    }
+    default:
+      return false;
+  }
+}
+
+// The closest hit along a ray, skipping a given set of objects and any object the ray starts
+// inside (Bullet's convex cast is unreliable there: it reports such a body or not depending on
+// where inside it the ray starts), remembering which child shape of a compound (a gripper
+// part) it hit.
 struct ClosestHitIgnoring : btCollisionWorld::ClosestRayResultCallback {
   ClosestHitIgnoring(const btVector3& from, const btVector3& to,
                      const std::vector<const btCollisionObject*>& ignored)
@@ -36,6 +68,9 @@ struct ClosestHitIgnoring : btCollisionWorld::ClosestRayResultCallback {
   bool needsCollision(btBroadphaseProxy* proxy) const override {
     const auto* object = static_cast<const btCollisionObject*>(proxy->m_clientObject);
     if (std::find(ignore.begin(), ignore.end(), object) != ignore.end()) return false;
+    if (contains(*object->getCollisionShape(), object->getWorldTransform(), m_rayFromWorld)) {
+      return false;
+    }
     return ClosestRayResultCallback::needsCollision(proxy);
   }
 

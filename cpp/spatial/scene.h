@@ -237,7 +237,9 @@ class Scene {
   /// @throws cogbaxter::Error if `id` is unknown.
   std::vector<std::string> touching(const std::string& id) const;
 
-  /// The first body on the segment from `p_WorldFrom` to `p_WorldTo`, skipping `ignore`.
+  /// The first body on the segment from `p_WorldFrom` to `p_WorldTo`, skipping `ignore`
+  /// (naming any part of a gripper skips the whole gripper) and any body the segment starts
+  /// inside.
   /// @throws cogbaxter::Error if an id in `ignore` is unknown.
   /// @throws std::invalid_argument if a point is not finite.
   RayHit ray_cast(const Eigen::Vector3d& p_WorldFrom, const Eigen::Vector3d& p_WorldTo,
@@ -248,6 +250,7 @@ class Scene {
   /// first body on the line of sight lies no nearer than the point (less the contact
   /// tolerance), bodies in `ignore` not counting. A point on a body's surface facing the
   /// camera is visible; to ask about a body's inside (its centre) pass its id in `ignore`.
+  /// A camera inside a body (a link modelled around the camera's mount) sees out through it.
   /// @throws cogbaxter::Error if an id in `ignore` is unknown.
   /// @throws std::invalid_argument for a non-rigid pose or invalid intrinsics.
   Visibility visibility(const Eigen::Matrix4d& X_WorldCamera, const CameraIntrinsics& intrinsics,

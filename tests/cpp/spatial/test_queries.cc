@@ -63,6 +63,29 @@ TEST_F(QueryTest, RayFromAboveHitsTheTopBlock) {
   EXPECT_NEAR(table.p_World.z(), 0, 1e-3);
 }
 
+TEST_F(QueryTest, RayDoesNotHitTheBodyItStartsIn) {
+  // From anywhere inside B upwards: nothing; downwards: A, under B.
+  for (const double x : {0.0, 0.005, -0.02}) {
+    for (const double z : {0.06, 0.075, 0.08, 0.095}) {
+      EXPECT_FALSE(scene.ray_cast(Eigen::Vector3d(x, 0, z), Eigen::Vector3d(x, 0, 1)).hit)
+          << x << " " << z;
+      EXPECT_EQ(scene.ray_cast(Eigen::Vector3d(x, 0, z), Eigen::Vector3d(x, 0, -1)).id, "A");
+    }
+  }
+  // The same inside a gripper's finger, and inside a cylinder.
+  scene.add_gripper("left", at(0.3, 0.3, 0.3));
+  const Eigen::Matrix4d X_finger = scene.pose("left_gripper_l_finger");
+  const Eigen::Vector3d inside_finger = X_finger.topRightCorner<3, 1>();
+  EXPECT_FALSE(scene.ray_cast(inside_finger, inside_finger + Eigen::Vector3d(0, 0, 1)).hit);
+  RobotBodySpec cylinder;
+  cylinder.shape = Shape::kCylinder;
+  cylinder.size = Eigen::Vector3d(0.1, 0.1, 0.2);
+  scene.add_robot_body("link", at(-0.3, 0, 0.5), cylinder);
+  EXPECT_FALSE(scene.ray_cast(Eigen::Vector3d(-0.3, 0.04, 0.5), Eigen::Vector3d(-0.3, 1, 0.5)).hit);
+  EXPECT_EQ(scene.ray_cast(Eigen::Vector3d(-0.3, 1, 0.5), Eigen::Vector3d(-0.3, 0.04, 0.5)).id,
+            "link");
+}
+
 TEST_F(QueryTest, RayThatMeetsNothingSaysSo) {
   const RayHit miss = scene.ray_cast(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, 0.5));
   EXPECT_FALSE(miss.hit);
