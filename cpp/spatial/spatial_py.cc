@@ -56,7 +56,11 @@ std::array<long long, N> ints_arg(const py::handle& obj, const char* name) {
     if (py::isinstance<py::bool_>(item) || !py::hasattr(item, "__index__")) {
       throw py::type_error(std::string(name) + "[" + std::to_string(i) + "]: expected an integer");
     }
-    values[i] = item.attr("__index__")().cast<long long>();
+    try {
+      values[i] = item.attr("__index__")().cast<long long>();
+    } catch (const py::cast_error&) {
+      throw py::value_error(std::string(name) + "[" + std::to_string(i) + "]: out of range");
+    }
   }
   return values;
 }

@@ -147,6 +147,8 @@ def test_unknown_ids_raise_cogbaxter_error_naming_them():
         (lambda s: s.add_block("B", at(0, 0, 1), color=(0, 0)), ValueError, "3 integers"),
         (lambda s: s.add_block("B", at(0, 0, 1), glyphs=[65] * 5), ValueError, "6 integers"),
         (lambda s: s.add_block("B", at(0, 0, 1), glyphs=[65.0] * 6), TypeError, "integer"),
+        (lambda s: s.add_block("B", at(0, 0, 1), glyphs=[2**70] * 6), ValueError, "range"),
+        (lambda s: s.add_block("B", at(0, 0, 1), color="red"), TypeError, "sequence"),
         (lambda s: s.add_block("", at(0, 0, 1)), ValueError, "empty"),
         (lambda s: s.add_table("T", at(0, 0, 0), size=[1, 1, -1]), ValueError, "size"),
         (lambda s: s.step(-1), ValueError, "substeps"),
