@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "common/error.h"
+#include "kinematics/kinematics_py.h"
 #include "spatial/spatial_py.h"
 
 namespace py = pybind11;
@@ -39,6 +40,7 @@ PYBIND11_MODULE(_core, m) {
   const py::object root = py::module_::import("cogbaxter.errors").attr("CogbaxterError");
   py::register_exception<cogbaxter::Error>(m, "Error", root);
 
+  register_kinematics(m.def_submodule("kinematics", "Chains of a URDF: FK, Jacobian, IK."));
   register_spatial(m.def_submodule("spatial", "The Bullet scene of the blocks world."));
 
   m.def("build_info", &build_info,
