@@ -1,5 +1,7 @@
-# The Bullet rigid-body scene (tables, blocks, robot bodies, grippers) and its queries.
+# The Bullet rigid-body scene (tables, blocks, robot bodies, grippers) and its queries; the
+# kinematics module poses arm bodies from joint angles (arm_bodies.h).
 add_library(cogbaxter_spatial STATIC
+  arm_bodies.cc
   camera.cc
   gripper.cc
   pose.cc
@@ -8,5 +10,5 @@ add_library(cogbaxter_spatial STATIC
   specs.cc)
 target_include_directories(cogbaxter_spatial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cogbaxter_spatial
-  PUBLIC Eigen3::Eigen cogbaxter_common cogbaxter::bullet
+  PUBLIC Eigen3::Eigen cogbaxter_common cogbaxter::bullet cogbaxter_kinematics
   PRIVATE cogbaxter::warnings)

@@ -17,6 +17,9 @@
 #include <vector>
 
 #include "common/numpy.h"
+#include "kinematics/chain.h"
+#include "spatial/arm_bodies.h"
+#include "spatial/pose.h"
 #include "spatial/scene.h"
 
 namespace py = pybind11;
@@ -109,6 +112,22 @@ std::string format_vector(const Eigen::Vector3d& v) {
   out.precision(4);
   out << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
   return out.str();
+}
+
+// A chain as Python holds it: cogbaxter.kinematics.Chain keeps the compiled chain in `_core`.
+std::shared_ptr<const kinematics::Chain> chain_arg(const py::object& obj) {
+  const py::object core = py::hasattr(obj, "_core") ? obj.attr("_core") : obj;
+  try {
+    return core.cast<std::shared_ptr<kinematics::Chain>>();
+  } catch (const py::cast_error&) {
+    throw py::type_error("chain: expected a cogbaxter.kinematics.Chain, got " +
+                         std::string(py::str(py::type::of(obj).attr("__name__"))));
+  }
+}
+
+// An optional pose: None is the identity.
+Eigen::Matrix4d pose_or_identity(const py::handle& obj, const char* name) {
+  return obj.is_none() ? Eigen::Matrix4d::Identity() : pose_arg(obj, name);
 }
 
 void bind_enums(py::module_& m) {
@@ -376,6 +395,74 @@ void bind_results(py::module_& m) {
       });
 }
 
+void bind_arm_bodies(py::module_& m) {
+  py::class_<LinkBody>(m, "LinkBody",
+                       "A robot body riding on one link of a chain, at X_LinkBody from the link.")
+      .def(py::init([](std::string body, std::string link, const py::object& X_LinkBody) {
+             Eigen::Isometry3d X;
+             X.matrix() = pose_or_identity(X_LinkBody, "X_LinkBody");
+             checked_pose(X.matrix(), "X_LinkBody");
+             return LinkBody{std::move(body), std::move(link), X};
+           }),
+           py::arg("body"), py::arg("link"), py::arg("X_LinkBody") = py::none(),
+           "X_LinkBody: the body's pose in the link frame (None: the link frame itself).")
+      .def_readonly("body", &LinkBody::body, "the robot body's id in the scene")
+      .def_readonly("link", &LinkBody::link, "the chain's link it rides on")
+      .def_property_readonly(
+          "X_LinkBody", [](const LinkBody& b) { return Eigen::Matrix4d(b.X_LinkBody.matrix()); })
+      .def("__repr__", [](const LinkBody& b) {
+        return "LinkBody(body='" + b.body + "', link='" + b.link + "')";
+      });
+
+  py::class_<ArmBodies>(
+      m, "ArmBodies",
+      "An arm's robot bodies (and optionally its gripper, whose tip is the chain's tip) posed "
+      "together from joint angles through a cogbaxter.kinematics.Chain. Keeps its own "
+      "workspace: one per thread.")
+      .def(py::init([](const py::object& chain, std::vector<LinkBody> bodies,
+                       const std::optional<std::string>& gripper, const py::object& X_WorldBase) {
+             return ArmBodies(chain_arg(chain), std::move(bodies), gripper.value_or(""),
+                              pose_or_identity(X_WorldBase, "X_WorldBase"));
+           }),
+           py::arg("chain"), py::arg("bodies"), py::arg("gripper") = py::none(),
+           py::arg("X_WorldBase") = py::none(),
+           "X_WorldBase places the chain's base in the scene (None: at W). Raises "
+           "CogbaxterError for a link not on the chain, ValueError for a repeated or empty "
+           "body id.")
+      .def_property_readonly("bodies", &ArmBodies::bodies, "the LinkBody list")
+      .def_property_readonly(
+          "gripper",
+          [](const ArmBodies& a) -> std::optional<std::string> {
+            if (a.gripper().empty()) return std::nullopt;
+            return a.gripper();
+          },
+          "the gripper posed at the chain's tip, or None")
+      .def(
+          "body_poses",
+          [](ArmBodies& a, const py::object& q) {
+            const auto joints = np::checked_array<double>(q, "q", {a.chain().num_joints()});
+            const auto& rows = a.body_poses(Eigen::Map<const Eigen::VectorXd>(
+                joints.data(), a.chain().num_joints()));
+            py::array_t<double> out({static_cast<py::ssize_t>(rows.rows()), py::ssize_t{4},
+                                     py::ssize_t{4}});
+            std::copy(rows.data(), rows.data() + rows.size(), out.mutable_data());
+            return out;
+          },
+          py::arg("q"), "Every body's (N,4,4) pose in the scene at joint angles q.")
+      .def(
+          "pose",
+          [](ArmBodies& a, Scene& scene, const py::object& q, bool teleport) {
+            const auto joints = np::checked_array<double>(q, "q", {a.chain().num_joints()});
+            a.pose(scene,
+                   Eigen::Map<const Eigen::VectorXd>(joints.data(), a.chain().num_joints()),
+                   teleport);
+          },
+          py::arg("scene"), py::arg("q"), py::kw_only(), py::arg("teleport") = false,
+          "Sets the poses the bodies and the gripper reach at the end of the scene's next "
+          "step() (or now, teleport=True) from joint angles q; raises CogbaxterError, changing "
+          "nothing, if the scene lacks a body or the gripper.");
+}
+
 void bind_scene(py::module_& m) {
   py::class_<Scene>(
       m, "Scene",
@@ -537,4 +624,5 @@ void register_spatial(py::module_ m) {
   bind_settings(m);
   bind_results(m);
   bind_scene(m);
+  bind_arm_bodies(m);
 }

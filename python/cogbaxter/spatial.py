@@ -5,6 +5,9 @@ One :class:`Scene` serves twice: as the simulated world's physics and as the Spa
 dynamic lettered blocks, kinematic robot bodies (arm links, the human's hand) and one
 two-finger gripper per arm, and steps them at fixed 240 Hz substeps with the GIL released.
 
+Robot bodies are posed from outside, as 4x4 poses; :class:`ArmBodies` computes them (and the
+gripper's tip pose) from an arm's joint angles with a :class:`cogbaxter.kinematics.Chain`.
+
 Frames and units: one world frame W (Baxter's ``base`` in the Baxter world: x forward, y left,
 z up), metres, kilograms, seconds, newtons. Poses cross the boundary as 4x4 float64 arrays
 ``X_WorldBody``; point batches as (N, 3) float64 arrays. numpy arrays must already be float64
@@ -27,12 +30,14 @@ Example:
 """
 
 from cogbaxter._core.spatial import (
+    ArmBodies,
     BodyKind,
     BoxScene,
     CameraIntrinsics,
     GripperReading,
     GripperSpec,
     GripperState,
+    LinkBody,
     RayHit,
     Scene,
     SceneConfig,
@@ -43,12 +48,14 @@ from cogbaxter._core.spatial import (
 )
 
 __all__ = [
+    "ArmBodies",
     "BodyKind",
     "BoxScene",
     "CameraIntrinsics",
     "GripperReading",
     "GripperSpec",
     "GripperState",
+    "LinkBody",
     "RayHit",
     "Scene",
     "SceneConfig",

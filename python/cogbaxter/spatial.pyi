@@ -8,6 +8,8 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
+from cogbaxter.kinematics import Chain
+
 _Array = npt.ArrayLike
 _F64 = npt.NDArray[np.float64]
 
@@ -139,7 +141,7 @@ class GripperReading:
     @property
     def effort(self) -> _F64: ...
     @property
-    def X_WorldGripper(self) -> _F64: ...  # noqa: N802
+    def X_WorldGripper(self) -> _F64: ...
 
 class Support:
     @property
@@ -157,7 +159,7 @@ class RayHit:
     @property
     def id(self) -> str: ...
     @property
-    def p_World(self) -> _F64: ...  # noqa: N802
+    def p_World(self) -> _F64: ...
     @property
     def normal(self) -> _F64: ...
     @property
@@ -259,13 +261,39 @@ class Scene:
     ) -> Visibility: ...
     def snapshot(self) -> BoxScene: ...
 
+class LinkBody:
+    def __init__(self, body: str, link: str, X_LinkBody: _Array | None = ...) -> None: ...
+    @property
+    def body(self) -> str: ...
+    @property
+    def link(self) -> str: ...
+    @property
+    def X_LinkBody(self) -> _F64: ...
+
+class ArmBodies:
+    def __init__(
+        self,
+        chain: Chain,
+        bodies: Sequence[LinkBody],
+        gripper: str | None = ...,
+        X_WorldBase: _Array | None = ...,
+    ) -> None: ...
+    @property
+    def bodies(self) -> list[LinkBody]: ...
+    @property
+    def gripper(self) -> str | None: ...
+    def body_poses(self, q: _Array) -> _F64: ...
+    def pose(self, scene: Scene, q: _Array, *, teleport: bool = ...) -> None: ...
+
 __all__ = [
+    "ArmBodies",
     "BodyKind",
     "BoxScene",
     "CameraIntrinsics",
     "GripperReading",
     "GripperSpec",
     "GripperState",
+    "LinkBody",
     "RayHit",
     "Scene",
     "SceneConfig",

@@ -18,4 +18,5 @@ cogbaxter_add_gtest(kinematics
   LIBS cogbaxter_kinematics)
 cogbaxter_add_gtest(spatial
   SOURCES spatial/test_scene.cc spatial/test_gripper.cc spatial/test_queries.cc
+          spatial/test_arm_bodies.cc
   LIBS cogbaxter_spatial)
