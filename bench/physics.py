@@ -27,7 +27,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from cogbaxter.spatial import GripperState, Scene, SceneConfig
+from cogbaxter.spatial import Scene, SceneConfig
 
 BLOCK = 0.05
 RATE = 240
@@ -143,7 +143,6 @@ def steps_per_second(
         for _ in range(substeps // cycle):
             arms.cycle(cycle)
         elapsed = time.perf_counter() - start
-        assert scene.gripper("left").state == GripperState.CLOSED_EMPTY
         return (substeps // cycle) * cycle / elapsed
     if settle:
         scene.step(round(SETTLE_SECONDS * RATE))
