@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -66,6 +67,23 @@ struct Gripper {
   /// Whether `body` moves as part of this gripper: its parts and the block it holds.
   bool owns(const Body* b) const { return b && (b->gripper == this || b == held); }
 };
+
+// Collision groups: blocks meet everything; tables meet blocks and grippers; robot bodies
+// (arm links, the hand) meet blocks only, so an arm never fights its own gripper; a gripper's
+// anchor meets nothing.
+constexpr int kBlockGroup = btBroadphaseProxy::DefaultFilter;
+constexpr int kTableGroup = btBroadphaseProxy::StaticFilter;
+constexpr int kRobotGroup = btBroadphaseProxy::KinematicFilter;
+constexpr int kGripperGroup = 1 << 6;
+constexpr int kBlockMask = btBroadphaseProxy::AllFilter;
+constexpr int kTableMask = kBlockGroup | kGripperGroup;
+constexpr int kRobotMask = kBlockGroup;
+constexpr int kGripperMask = kBlockGroup | kTableGroup | kGripperGroup;
+
+/// @throws std::invalid_argument if `id` is empty; `what` names the call.
+inline void require_id(const std::string& id, const char* what) {
+  if (id.empty()) throw std::invalid_argument(std::string(what) + ": id must not be empty");
+}
 
 /// The Body a collision object stands for, null for objects without one (gripper anchors).
 /// A gripper's rigid body stands for its palm; contact points and ray hits name the part.
