@@ -419,6 +419,8 @@ void bind_arm_bodies(py::module_& m) {
       "An arm's robot bodies (and optionally its gripper, whose tip is the chain's tip) posed "
       "together from joint angles through a cogbaxter.kinematics.Chain. Keeps its own "
       "workspace: one per thread.")
+      // Lifetimes: the ArmBodies shares ownership of the compiled chain (pybind11 holds chains
+      // in shared_ptrs), so it needs no keep-alive; pose() uses the scene only during the call.
       .def(py::init([](const py::object& chain, std::vector<LinkBody> bodies,
                        const std::optional<std::string>& gripper, const py::object& X_WorldBase) {
              return ArmBodies(chain_arg(chain), std::move(bodies), gripper.value_or(""),
@@ -464,6 +466,8 @@ void bind_arm_bodies(py::module_& m) {
 }
 
 void bind_scene(py::module_& m) {
+  // Lifetimes: every result (readings, supports, hits, snapshots) is a copy owned by Python,
+  // so nothing needs the scene kept alive; a snapshot's arrays are views of the snapshot.
   py::class_<Scene>(
       m, "Scene",
       "A Bullet rigid-body scene: static tables, dynamic blocks, kinematic robot bodies and "
