@@ -218,3 +218,24 @@ def test_config_round_trips():
     assert scene.config.solver_iterations == 20
     assert scene.config.sleeping is False
     assert scene.substep == pytest.approx(1 / 240)
+
+
+def test_scenes_step_in_parallel_threads_and_stay_deterministic():
+    # The world and the Spatial node's mind's eye may step their scenes at the same time.
+    def make():
+        scene = table_scene(sleeping=False)
+        for i in range(6):
+            scene.add_block(f"b{i}", at(0.06 * i, 0, 0.1))
+        scene.add_gripper("left", top_down(0.3, 0.3, 0.3))
+        return scene
+
+    scenes = [make() for _ in range(3)]
+    workers = [threading.Thread(target=s.step, args=(960,)) for s in scenes]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join()
+    reference = make()
+    reference.step(960)
+    for scene in scenes:
+        np.testing.assert_array_equal(scene.snapshot().pose, reference.snapshot().pose)
