@@ -9,11 +9,14 @@ target_include_directories(cogbaxter_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(cogbaxter_common INTERFACE Eigen3::Eigen)
 
 add_subdirectory(kinematics)
+add_subdirectory(spatial)
 
 # No link-time optimisation: the hot code lives in the static module libraries, which LTO of
 # the binding layer does not reach, and LTO would cost every rebuild ~20 s of linking.
 pybind11_add_module(_core MODULE NO_EXTRAS core_py.cc)
 target_sources(_core PRIVATE kinematics/kinematics_py.cc)
+target_sources(_core PRIVATE spatial/spatial_py.cc)
 target_link_libraries(_core PRIVATE cogbaxter_common cogbaxter::warnings)
 target_link_libraries(_core PRIVATE cogbaxter_kinematics)
+target_link_libraries(_core PRIVATE cogbaxter_spatial)
 install(TARGETS _core LIBRARY DESTINATION cogbaxter)

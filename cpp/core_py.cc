@@ -7,6 +7,7 @@
 
 #include "common/error.h"
 #include "kinematics/kinematics_py.h"
+#include "spatial/spatial_py.h"
 
 namespace py = pybind11;
 
@@ -40,6 +41,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<cogbaxter::Error>(m, "Error", root);
 
   register_kinematics(m.def_submodule("kinematics", "Chains of a URDF: FK, Jacobian, IK."));
+  register_spatial(m.def_submodule("spatial", "The Bullet scene of the blocks world."));
 
   m.def("build_info", &build_info,
         "Versions and flags the compiled core was built with, for bug reports.");

@@ -16,3 +16,7 @@ endfunction()
 cogbaxter_add_gtest(kinematics
   SOURCES kinematics/test_urdf_chain.cc kinematics/test_chain.cc kinematics/test_ik.cc
   LIBS cogbaxter_kinematics)
+cogbaxter_add_gtest(spatial
+  SOURCES spatial/test_scene.cc spatial/test_gripper.cc spatial/test_queries.cc
+          spatial/test_arm_bodies.cc
+  LIBS cogbaxter_spatial)
