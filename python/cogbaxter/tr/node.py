@@ -11,18 +11,21 @@ observation update τ       the percepts replace the previous ones; the time mov
 task parameters T          :class:`TaskRequest`\\ s: the tasks a node above (or the user) wants
                            running. Like actions they are durative: a task runs while it is
                            requested, starts when it first is and is killed when it no longer is
-policy selection λ         the policy that runs exactly the requested tasks (λ({}) = π⁰ runs
-                           the node's initial tasks)
-policy π                   re-evaluates the running tasks against the belief and returns the
-                           union of their robotic actions, in world names
+policies Π                 a :class:`~cogbaxter.hierarchy.PolicyFamily`: π_θ runs exactly the
+                           set θ of requested tasks
+policy selection λ         λ(T) = π_T; λ({}) = π⁰ runs the node's initial tasks
+policy π_θ                 re-evaluates the tasks θ against the belief and returns the union
+                           of their robotic actions, in world names, plus
+                           :class:`RunningTasks` (θ), which only the node itself reads
 action update γ            the belief after that re-evaluation: tasks started and killed,
                            chains and resource queue advanced, ``++`` updates applied
 =========================  =================================================================
 
 All progress is in the belief: the interpreter's per-task state is part of it, and γ advances
-it. Both π and γ are pure; γ needs the re-evaluation π made, which depends on the selected
-policy's task set, so π remembers it on the belief it was given (a value derived from that
-belief alone, never reused for another one) and γ takes it from there.
+it. γ needs to know which tasks π_θ ran, so π_θ says so in its actions
+(:class:`RunningTasks`); the connections below pass on :func:`robotic_actions` only. The
+re-evaluation is a pure function of (θ, belief); γ repeats it from a small cache instead of
+recomputing it.
 
 Time comes from the injected ``clock`` when there is one, otherwise each observation update
 advances it by ``period`` seconds.
@@ -30,26 +33,24 @@ advances it by ``period`` seconds.
 
 from __future__ import annotations
 
-import itertools
+import functools
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 from cogbaxter.hierarchy import (
-    ANYTHING,
     CognitiveLanguage,
     CognitiveNode,
     FiniteSet,
     LanguageError,
     OfType,
     Policy,
+    PolicyFamily,
 )
 from cogbaxter.tr.agent import Agent, AgentState
 from cogbaxter.tr.naming import fact_to_term, term_to_action
 from cogbaxter.tr.program import Program
 from cogbaxter.tr.terms import format_term
-
-_MAX_ENUMERATED = 10
 
 
 @dataclass(frozen=True)
@@ -80,9 +81,6 @@ class TRBelief:
     state: AgentState
     time: float
     cycles: int = 0
-    _reactions: dict[frozenset[TaskRequest], tuple[frozenset[tuple[str, ...]], TRBelief]] = field(
-        default_factory=dict, repr=False
-    )
 
     @property
     def tasks(self) -> tuple[str, ...]:
@@ -97,10 +95,19 @@ class TRBelief:
         }
 
 
-def _subsets(requests: tuple[TaskRequest, ...]) -> Iterable[frozenset[TaskRequest]]:
-    for size in range(len(requests) + 1):
-        for chosen in itertools.combinations(requests, size):
-            yield frozenset(chosen)
+@dataclass(frozen=True)
+class RunningTasks:
+    """The TR node's own action: the set of tasks its policy ran this cycle.
+
+    Only the node's action update reads it; connections below take :func:`robotic_actions`.
+    """
+
+    tasks: frozenset[TaskRequest]
+
+
+def robotic_actions(actions: frozenset[Any]) -> frozenset[tuple[str, ...]]:
+    """The robot's part of the TR node's actions (everything but :class:`RunningTasks`)."""
+    return frozenset(a for a in actions if not isinstance(a, RunningTasks))
 
 
 def tr_node(
@@ -109,7 +116,6 @@ def tr_node(
     *,
     requests: Iterable[TaskRequest] = (),
     initial: Iterable[TaskRequest] = (),
-    task_sets: Iterable[Iterable[TaskRequest]] | None = None,
     period: float = 0.05,
     clock: Callable[[], float] | None = None,
 ) -> CognitiveNode[Any, Any, Any, Any]:
@@ -120,14 +126,11 @@ def tr_node(
         name: the node's name in its hierarchy (``tr`` in the Baxter hierarchy).
         requests: every task the node may be asked to run (its task parameters T).
         initial: the tasks run when no task parameters arrive (π⁰), e.g. for a top node.
-        task_sets: the sets of requests that may be asked for at once (one policy each);
-            by default every subset of ``requests`` (at most 10 requests).
         period: seconds per cycle when there is no clock.
         clock: the time source, a zero-argument callable giving seconds.
 
     Raises:
-        ValueError: for bad requests (unknown procedure, repeated name) or too many requests
-            to enumerate their subsets.
+        ValueError: for bad requests (unknown procedure, repeated name).
     """
     if period <= 0:
         raise ValueError(f"period must be positive, got {period}")
@@ -139,22 +142,14 @@ def tr_node(
     probe = Agent(program)
     for request in accepted:
         probe.start_task(request.call, request.name)  # validates the call
-    if task_sets is None:
-        if len(accepted) > _MAX_ENUMERATED:
-            raise ValueError(
-                f"{len(accepted)} requests: pass task_sets, the combinations that may be requested"
-            )
-        sets = set(_subsets(accepted))
-    else:
-        sets = {frozenset(chosen) for chosen in task_sets} | {frozenset()}
-    sets.add(initial_set)
+    accepted_set = frozenset(accepted)
 
+    @functools.lru_cache(maxsize=4)
     def react(
         tasks: frozenset[TaskRequest], belief: TRBelief
     ) -> tuple[frozenset[tuple[str, ...]], TRBelief]:
-        found = belief._reactions.get(tasks)  # what π already computed for this belief
-        if found is not None:
-            return found
+        # Pure in (tasks, belief): beliefs are never modified, so caching by identity is safe,
+        # and it saves γ repeating the evaluation π has just made.
         agent = Agent(program, state=belief.state.copy())
         wanted = {request.name: request for request in tasks}
         for running in list(agent.state.tasks):
@@ -165,27 +160,18 @@ def tr_node(
                 agent.start_task(request.call, request.name)
         reaction = agent.react(belief.time)
         actions = frozenset(term_to_action(action) for action in reaction.action_set)
-        found = (actions, TRBelief(agent.state, belief.time, belief.cycles))
-        belief._reactions[tasks] = found
-        return found
+        return actions, TRBelief(agent.state, belief.time, belief.cycles)
 
-    def policy_for(tasks: frozenset[TaskRequest]) -> Policy[TRBelief, tuple[str, ...]]:
-        label = ", ".join(sorted(request.name for request in tasks)) or "none"
-        return Policy(f"run tasks: {label}", lambda belief: react(tasks, belief)[0])
+    run_tasks: PolicyFamily[frozenset[TaskRequest], TRBelief, Any] = PolicyFamily(
+        "run tasks",
+        lambda tasks, belief: react(tasks, belief)[0] | {RunningTasks(tasks)},
+        OfType(frozenset, accepted_set.issuperset, "sets of the accepted task requests"),
+        label=lambda tasks: ", ".join(sorted(r.name for r in tasks)) or "none",
+    )
+    initial_policy = run_tasks(initial_set)
 
-    policies = {tasks: policy_for(tasks) for tasks in sets}
-    initial_policy = policies[initial_set]
-
-    def select(parameters: frozenset[TaskRequest]) -> Policy[TRBelief, tuple[str, ...]]:
-        if not parameters:
-            return initial_policy
-        policy = policies.get(frozenset(parameters))
-        if policy is None:
-            raise LanguageError(
-                f"node {name!r}: the task set "
-                f"{sorted(r.name for r in parameters)} is not one it accepts"
-            )
-        return policy
+    def select(parameters: frozenset[TaskRequest]) -> Policy[TRBelief, Any]:
+        return run_tasks(frozenset(parameters)) if parameters else initial_policy
 
     declared = {
         (key[0], key[1])
@@ -216,24 +202,18 @@ def tr_node(
         )
         return TRBelief(state, now, belief.cycles + 1)
 
-    def act(actions: frozenset[tuple[str, ...]], belief: TRBelief) -> TRBelief:
-        for chosen, after in reversed(list(belief._reactions.values())):  # latest π first
-            if chosen == actions:
-                return after
-        current = frozenset(
-            TaskRequest(n, format_term(t.call)) for n, t in belief.state.tasks.items()
-        )
-        chosen, after = react(current, belief)
-        if chosen != actions:
+    def act(actions: frozenset[Any], belief: TRBelief) -> TRBelief:
+        running = [a for a in actions if isinstance(a, RunningTasks)]
+        if len(running) != 1:
             raise LanguageError(
-                f"node {name!r}: the actions {sorted(actions)} are not what "
-                "its program chose for this belief"
+                f"node {name!r}: its actions must name the tasks its policy ran "
+                f"(one RunningTasks), got {sorted(map(repr, actions))}"
             )
-        return after
+        return react(running[0].tasks, belief)[1]
 
     language = CognitiveLanguage(
         belief_states=OfType(TRBelief, description="TR beliefs"),
-        actions=ANYTHING,
+        actions=OfType((tuple, RunningTasks), description="robotic actions and RunningTasks"),
         task_parameters=FiniteSet(accepted),
         observations=OfType(tuple, percept, "percepts the program declares"),
     )
@@ -242,7 +222,7 @@ def tr_node(
         language=language,
         initial_belief=TRBelief(AgentState(program.new_beliefs()), 0.0),
         initial_policy=initial_policy,
-        policies=policies.values(),
+        policies=run_tasks,
         select_policy=select,
         observation_update=observe,
         action_update=act,

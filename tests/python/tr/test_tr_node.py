@@ -1,6 +1,5 @@
 """The TR node in a cognitive hierarchy: world (N0) -> TR node -> a node that asks for towers."""
 
-from itertools import product
 from pathlib import Path
 
 import pytest
@@ -11,12 +10,14 @@ from cogbaxter.hierarchy import (
     CognitiveNode,
     Connection,
     LanguageError,
+    OfType,
     Policy,
+    PolicyFamily,
     run,
     update,
 )
 from cogbaxter.tr import load_file
-from cogbaxter.tr.node import TaskRequest, TRBelief, tr_node
+from cogbaxter.tr.node import RunningTasks, TaskRequest, TRBelief, robotic_actions, tr_node
 from cogbaxter.world.symbolic import SymbolicWorld
 
 PROGRAM = Path(__file__).resolve().parents[3] / "python/cogbaxter/tr/programs/two_arm_towers.qlg"
@@ -27,20 +28,9 @@ T1 = TaskRequest("t1", "makeTower(left, [a, b], left_table)")
 T2 = TaskRequest("t2", "makeTower(right, [c], right_table)")
 
 
-def arm_commands(arm):
-    found = [None]
-    for block, table in product(BLOCKS, TABLES[arm]):
-        found += [("pickup", arm, block, table), ("put_on_block", arm, block, table)]
-    found += [("put_on_table", arm, table) for table in TABLES[arm]]
-    return found
-
-
 def world_node(world):
-    """N0: its belief is the world; its policy passes on the commands it is tasked with."""
-    policies = {}
-    for left, right in product(arm_commands("left"), arm_commands("right")):
-        commands = frozenset(c for c in (left, right) if c is not None)
-        policies[commands] = Policy(f"do {sorted(commands)}", lambda w, c=commands: c)
+    """N0: its belief is the world; π_c passes on the commands c it is tasked with."""
+    do = PolicyFamily("do", lambda commands, w: commands, OfType(frozenset))
 
     def step(actions, w):
         w.step(DT, actions)
@@ -49,9 +39,9 @@ def world_node(world):
     return CognitiveNode(
         name="world",
         initial_belief=world,
-        initial_policy=policies[frozenset()],
-        policies=policies.values(),
-        select_policy=lambda t: policies[frozenset(t)],
+        initial_policy=do(frozenset()),
+        policies=do,
+        select_policy=lambda t: do(frozenset(t)),
         observation_update=lambda o, w: w,
         action_update=step,
     )
@@ -93,7 +83,7 @@ def hierarchy(world, schedule):
         nodes,
         "world",
         [
-            Connection("world", "tr", percepts, frozenset),
+            Connection("world", "tr", percepts, robotic_actions),
             Connection("tr", "user", lambda belief: frozenset({len(belief.tasks)}), frozenset),
         ],
     )
@@ -109,7 +99,9 @@ def test_a_node_above_asks_for_towers_and_the_tr_node_builds_them():
     assert set(belief.tasks) == {"t1", "t2"}
     assert belief.actions_by_task() == {"t1": (), "t2": ()}
     assert not belief.state.errors
-    assert x["tr"].policy.name == "run tasks: t1, t2"
+    assert x["tr"].policy.name == "run tasks(t1, t2)"
+    assert RunningTasks(frozenset({T1, T2})) in x["tr"].actions
+    assert not any(isinstance(a, RunningTasks) for a in x["world"].actions)
 
 
 def test_a_task_no_longer_asked_for_is_killed():
@@ -136,7 +128,7 @@ def test_updates_are_pure_for_the_tr_node():
 def test_unaccepted_requests_and_undeclared_percepts_are_language_errors():
     program = load_file(PROGRAM)
     node = tr_node(program, requests=[T1])
-    with pytest.raises(LanguageError, match="not one it accepts"):
+    with pytest.raises(LanguageError, match="not in its parameters"):
         node.select_policy(frozenset({TaskRequest("t9", "makeTower(left, [a], left_table)")}))
     assert ("over_home", "left") not in node.language.observations
     assert ("on", "A", "B") in node.language.observations
@@ -149,7 +141,7 @@ def test_a_top_tr_node_runs_its_initial_tasks():
     program = load_file(PROGRAM)
     tr = tr_node(program, initial=[T1], period=DT)
     h = CognitiveHierarchy(
-        [world_node(world), tr], "world", [Connection("world", "tr", percepts, frozenset)]
+        [world_node(world), tr], "world", [Connection("world", "tr", percepts, robotic_actions)]
     )
     x = run(ActiveHierarchy.initial(h), 60)
     assert world.tower_built("AB", "left_table")
