@@ -128,7 +128,7 @@ class Checker:
         for key, procedure in symbols.definitions.items():
             if key not in symbols.procedures:
                 self.error(
-                    self._missing("procedure", key, "a tel, tel_start or tel_atomic"), procedure.pos
+                    self._missing("procedure", key, "tel, tel_start or tel_atomic"), procedure.pos
                 )
         for key, info in symbols.procedures.items():
             if key not in symbols.definitions:
@@ -140,7 +140,7 @@ class Checker:
             if key == OVERLAP_HOOK or key in symbols.prelude_keys:
                 continue
             if info is None:
-                self.error(self._missing("relation", key, "a rel"), rules[0].pos)
+                self.error(self._missing("relation", key, "rel"), rules[0].pos)
             elif info.builtin:
                 self.error(f"{key[0]}/{key[1]} is built in and cannot be redefined", rules[0].pos)
             elif info.kind == "percept":
@@ -155,7 +155,7 @@ class Checker:
                         self.error(f"dyn relation {key[0]}/{key[1]} can only have facts", rule.pos)
         for key, rules in symbols.function_rules.items():
             if key not in symbols.functions:
-                self.error(self._missing("function", key, "a fun"), rules[0].pos)
+                self.error(self._missing("function", key, "fun"), rules[0].pos)
         for key, info in symbols.functions.items():
             if not info.builtin and key not in symbols.function_rules:
                 self.error(f"function {key[0]}/{key[1]} is declared but has no rules", info.pos)

@@ -225,7 +225,7 @@ def test_declared_but_undefined_and_defined_but_undeclared():
     assert messages == [
         "function f/1 is declared but has no rules",
         "procedure go/0 is declared but has no definition",
-        "relation far/1 has no a rel declaration",
+        "relation far/1 has no rel declaration",
     ]
 
 
