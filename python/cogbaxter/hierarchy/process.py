@@ -80,10 +80,6 @@ def _plan(h: CognitiveHierarchy) -> tuple[_NodePlan, ...]:
     return plan
 
 
-def _as_set(values: Any) -> frozenset[Any]:
-    return values if type(values) is frozenset else frozenset(values)
-
-
 def _check(
     domain: Domain, values: frozenset[Any], node: str, which: str, source: Callable[[], str]
 ) -> None:
@@ -114,7 +110,9 @@ def _sense(
     observations = _EMPTY
     for j, phi in p.lower:
         if phi is not None:
-            o = _as_set(phi(q[j].belief))
+            o = phi(q[j].belief)
+            if type(o) is not frozenset:
+                o = frozenset(o)
             if p.observations is not None:
                 _check(
                     p.observations,
@@ -141,7 +139,9 @@ def _act(
     if p.upper:
         for j, psi in p.upper:
             if psi is not None:
-                t = _as_set(psi(q[j].actions))
+                t = psi(q[j].actions)
+                if type(t) is not frozenset:
+                    t = frozenset(t)
                 if p.task_parameters is not None:
                     _check(
                         p.task_parameters,
@@ -151,10 +151,15 @@ def _act(
                         lambda j=j: f"ψ({h.nodes[j].name} -> {node.name})",
                     )
                 task_parameters = task_parameters | t if task_parameters else t
-        policy = node.policy_for(task_parameters)
+        assert node.select_policy is not None  # set by CognitiveNode
+        policy = node.select_policy(task_parameters)
+        if policy is not qi.policy:  # the current policy is known to be one of Π
+            policy = node.policy_for(task_parameters)
     else:
         policy = qi.policy
-    actions = _as_set(policy(qi.belief))
+    actions = policy.act(qi.belief)
+    if type(actions) is not frozenset:
+        actions = frozenset(actions)
     if p.actions is not None:
         _check(p.actions, actions, node.name, "actions", lambda: f"policy {policy.name!r}")
     belief = node.action_update(actions, qi.belief)
