@@ -8,6 +8,10 @@ add_library(cogbaxter_common INTERFACE)
 target_include_directories(cogbaxter_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cogbaxter_common INTERFACE Eigen3::Eigen)
 
+add_subdirectory(vision)
+
 pybind11_add_module(_core MODULE core_py.cc)
+target_sources(_core PRIVATE vision/vision_py.cc)
 target_link_libraries(_core PRIVATE cogbaxter_common cogbaxter::warnings)
+target_link_libraries(_core PRIVATE cogbaxter_vision)
 install(TARGETS _core LIBRARY DESTINATION cogbaxter)

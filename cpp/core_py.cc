@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "common/error.h"
+#include "vision/vision_py.h"
 
 namespace py = pybind11;
 
@@ -37,6 +38,9 @@ PYBIND11_MODULE(_core, m) {
   // `except cogbaxter.CogbaxterError` catches failures from either side of the boundary.
   const py::object root = py::module_::import("cogbaxter.errors").attr("CogbaxterError");
   py::register_exception<cogbaxter::Error>(m, "Error", root);
+
+  py::module_ vision = m.def_submodule("vision", "Camera model, box-scene renderer, block detector.");
+  register_vision(vision);
 
   m.def("build_info", &build_info,
         "Versions and flags the compiled core was built with, for bug reports.");

@@ -7,7 +7,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstddef>
 #include <initializer_list>
 #include <stdexcept>
@@ -98,6 +101,32 @@ py::array_t<T, py::array::c_style> checked_array(py::handle obj, const char* nam
   require_shape(array, shape, name);
   if constexpr (std::is_floating_point_v<T>) require_finite(array, name);
   return array;
+}
+
+/// Requires `array` (already checked to be uint8 and C-contiguous by as_array) to be an
+/// image of height x width pixels, either (height, width) or (height, width, channels) with
+/// `channels` one of `allowed` (a 2-D array has one channel). Returns the channel count.
+/// @throws py::value_error naming the argument and the expected and actual shapes.
+inline int require_image(const py::array_t<std::uint8_t, py::array::c_style>& array,
+                         const char* name, py::ssize_t height, py::ssize_t width,
+                         std::initializer_list<int> allowed) {
+  const int ndim = static_cast<int>(array.ndim());
+  const int channels = ndim == 3 ? static_cast<int>(array.shape(2)) : 1;
+  const bool channels_ok = std::find(allowed.begin(), allowed.end(), channels) != allowed.end();
+  const bool ok = (ndim == 2 || ndim == 3) && array.shape(0) == height &&
+                  array.shape(1) == width && channels_ok;
+  if (!ok) {
+    std::string expected;
+    for (int c : allowed) {
+      if (!expected.empty()) expected += " or ";
+      expected += c == 1 ? shape_string(std::array<py::ssize_t, 2>{height, width}.data(), 2)
+                         : shape_string(std::array<py::ssize_t, 3>{height, width, c}.data(), 3);
+    }
+    throw py::value_error(std::string(name) + ": expected an image of shape " + expected +
+                          ", got " +
+                          shape_string(array.shape(), static_cast<std::size_t>(array.ndim())));
+  }
+  return channels;
 }
 
 }  // namespace cogbaxter::numpy

@@ -1,0 +1,215 @@
+"""Accuracy of the block detector on seeded generated frames with ground truth.
+
+Each frame: Baxter's hand camera (default 640x400) 0.2-0.6 m above a table, tilted up to 20
+degrees and turned at random about its axis; 1-12 blocks at random yaw, a quarter of them
+stacked; a tenth carry symbols outside the alphabet; brightness 0.4-1.2, noise up to 8 grey
+levels, optical blur in some frames, the gripper's fingers and a human hand in some.
+
+A block counts as *visible* when one of its labels is wholly in view and unoccluded (from the
+renderer's face ids) at a view angle of at most 50 degrees; it must then be found. A block
+whose labels are only partly visible (and none wholly) is *occluded* and must not be reported.
+Detections are matched to the nearest true block centre within half a block; unmatched
+detections and second detections of one block are false positives.
+
+Usage: .venv/bin/python bench/vision_accuracy.py [--frames 1000] [--seed 1] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from collections import Counter, defaultdict
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from cogbaxter import vision
+from vision_scenes import (
+    BLOCK,
+    face_axes,
+    label_visibility,
+    make_frame,
+    wrap_quarter,
+    yaw_of,
+)
+
+VISIBLE_VIEW = math.radians(50.0)
+OPTIONAL_VIEW = math.radians(65.0)
+
+
+@dataclass
+class BlockRecord:
+    """One visible block's outcome, with the conditions it was seen under."""
+
+    truth: str  # the letter, or "unknown"
+    predicted: str  # the letter, "unknown", or "missed"
+    position_error: float  # metres (nan if missed)
+    yaw_error: float  # radians (nan if missed)
+    brightness: float
+    depth: float
+    noise: float
+
+
+def truth_label(symbol: str, alphabet: str) -> str:
+    return symbol if symbol in alphabet else "unknown"
+
+
+def evaluate(args: argparse.Namespace) -> None:
+    width, height = (int(v) for v in args.mode.split("x"))
+    camera = vision.CameraModel.baxter_hand(width, height)
+    renderer = vision.Renderer(camera)
+    detector = vision.Detector(camera, alphabet=args.alphabet)
+    rng = np.random.default_rng(args.seed)
+    records: list[BlockRecord] = []
+    false_positives = 0
+    occluded_total = 0
+    occluded_reported = 0
+    frames_with_fp = 0
+    started = time.perf_counter()
+    for _ in range(args.frames):
+        frame = make_frame(rng, camera, args.alphabet, int(rng.integers(1, 13)))
+        image = renderer.render(frame.X_WorldCamera, frame.scene, frame.lighting)
+        label_visibility(frame, camera, renderer.face_ids())
+        detections = detector.detect(image)
+
+        matched: dict[int, vision.Detection] = {}
+        fp = 0
+        for d in detections:
+            distances = [np.linalg.norm(d.p_CameraBlock - b.p_CameraBlock) for b in frame.blocks]
+            k = int(np.argmin(distances)) if distances else -1
+            if k < 0 or distances[k] > BLOCK / 2 or k in matched:
+                fp += 1
+            else:
+                matched[k] = d
+        false_positives += fp
+        frames_with_fp += fp > 0
+
+        for k, block in enumerate(frame.blocks):
+            visible = block.best_full_view() <= VISIBLE_VIEW
+            occluded = (
+                block.best_unobstructed_view() > OPTIONAL_VIEW
+                and block.best_partial_view() <= VISIBLE_VIEW
+            )
+            if occluded:
+                occluded_total += 1
+                occluded_reported += k in matched
+            if not visible:
+                continue
+            d = matched.get(k)
+            position_error = yaw_error = math.nan
+            predicted = "missed"
+            if d is not None:
+                predicted = d.letter if d.letter is not None else "unknown"
+                position_error = float(np.linalg.norm(d.p_CameraBlock - block.p_CameraBlock))
+                normal = d.X_CameraFace[:3, 2]
+                face = max(range(6), key=lambda f: face_axes(block.X_CameraBox, f)[0] @ normal)
+                _, right, up = face_axes(block.X_CameraBox, face)
+                yaw_error = abs(wrap_quarter(d.yaw - yaw_of([right, up])))
+            records.append(
+                BlockRecord(
+                    truth_label(block.symbol, args.alphabet),
+                    predicted,
+                    position_error,
+                    yaw_error,
+                    frame.spec.brightness,
+                    float(block.p_CameraBlock[2]),
+                    frame.spec.noise_sigma,
+                )
+            )
+    elapsed = time.perf_counter() - started
+
+    found = [r for r in records if r.predicted != "missed"]
+    correct = [r for r in found if r.predicted == r.truth]
+    errors = np.array([r.position_error for r in found])
+    yaw_errors = np.degrees([r.yaw_error for r in found])
+    print(
+        f"vision_accuracy: {args.frames} frames at {args.mode}, seed {args.seed}, "
+        f"alphabet {args.alphabet} ({elapsed:.1f} s)"
+    )
+    print()
+    print("| metric | value | target |")
+    print("|---|---|---|")
+    print(f"| visible blocks | {len(records)} | |")
+    print(
+        f"| recall of visible blocks | {100 * len(found) / max(1, len(records)):.2f} % | >= 99 % |"
+    )
+    print(
+        f"| letter accuracy (found blocks) | {100 * len(correct) / max(1, len(found)):.2f} % "
+        "| >= 99.5 % |"
+    )
+    print(
+        f"| false positives per frame | {false_positives / args.frames:.4f} "
+        f"({frames_with_fp} frames) | <= 0.01 |"
+    )
+    print(f"| partly occluded blocks reported | {occluded_reported} of {occluded_total} | 0 |")
+    if len(errors):
+        print(f"| position error median | {1000 * np.median(errors):.2f} mm | <= 3 mm |")
+        print(f"| position error p95 | {1000 * np.percentile(errors, 95):.2f} mm | <= 8 mm |")
+        print(
+            f"| yaw error median / p95 | {np.median(yaw_errors):.2f} / "
+            f"{np.percentile(yaw_errors, 95):.2f} deg | |"
+        )
+    print()
+    print_confusion(records, args.alphabet)
+    print()
+    print_breakdown(records, "brightness", lambda r: r.brightness, [0.4, 0.6, 0.8, 1.0, 1.21])
+    print()
+    print_breakdown(records, "block depth (m)", lambda r: r.depth, [0.1, 0.25, 0.35, 0.45, 0.7])
+    print()
+    print_breakdown(records, "noise sigma", lambda r: r.noise, [0.0, 2.0, 4.0, 6.0, 8.01])
+
+
+def print_confusion(records: list[BlockRecord], alphabet: str) -> None:
+    labels = [*alphabet, "unknown"]
+    columns = [*labels, "missed"]
+    counts = Counter((r.truth, r.predicted) for r in records)
+    print("Confusion (rows: truth, columns: reported)")
+    print()
+    print("| truth \\ reported | " + " | ".join(columns) + " |")
+    print("|---" * (len(columns) + 1) + "|")
+    for truth in labels:
+        row = [str(counts[(truth, c)]) if counts[(truth, c)] else "." for c in columns]
+        print(f"| {truth} | " + " | ".join(row) + " |")
+
+
+def print_breakdown(records: list[BlockRecord], name: str, key, edges: list[float]) -> None:  # noqa: ANN001
+    bins: dict[int, list[BlockRecord]] = defaultdict(list)
+    for r in records:
+        i = int(np.searchsorted(edges, key(r), side="right")) - 1
+        bins[min(max(i, 0), len(edges) - 2)].append(r)
+    print(f"| {name} | visible | recall | letter accuracy | position median / p95 (mm) |")
+    print("|---|---|---|---|---|")
+    for i in range(len(edges) - 1):
+        group = bins[i]
+        found = [r for r in group if r.predicted != "missed"]
+        correct = [r for r in found if r.predicted == r.truth]
+        err = np.array([r.position_error for r in found]) * 1000
+        position = f"{np.median(err):.2f} / {np.percentile(err, 95):.2f}" if len(err) else "-"
+        print(
+            f"| {edges[i]:.2f}-{edges[i + 1]:.2f} | {len(group)} | "
+            f"{100 * len(found) / max(1, len(group)):.1f} % | "
+            f"{100 * len(correct) / max(1, len(found)):.1f} % | {position} |"
+        )
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--frames", type=int, default=1000)
+    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--mode", default="640x400", help="Baxter hand-camera mode, WxH")
+    parser.add_argument("--alphabet", default="ABCLTO")
+    parser.add_argument("--quick", action="store_true", help="100 frames, a smoke run")
+    args = parser.parse_args()
+    if args.quick:
+        args.frames = 100
+    evaluate(args)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,19 @@
+# cogbaxter_vision: the camera model, the box-scene renderer and the block detector.
+add_library(cogbaxter_vision STATIC
+  box_scene.cc
+  camera.cc
+  detector.cc
+  glyph_atlas.cc
+  renderer.cc
+  raster_kernels.cc
+  sensor_noise.cc
+  square_pose.cc
+  wood_texture.cc
+)
+target_include_directories(cogbaxter_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(cogbaxter_vision PUBLIC Eigen3::Eigen cogbaxter::opencv
+                                       PRIVATE cogbaxter::warnings)
+# The per-pixel kernels clamp with min/max; these flags (their inputs are finite by
+# construction) let the compiler turn those into vector min/max instructions.
+set_source_files_properties(raster_kernels.cc PROPERTIES
+  COMPILE_OPTIONS "-ffinite-math-only;-fno-signed-zeros;-fno-math-errno")

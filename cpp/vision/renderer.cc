@@ -1,0 +1,474 @@
+#include "vision/renderer.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "vision/glyph_atlas.h"
+#include "vision/label.h"
+#include "vision/sensor_noise.h"
+#include "vision/wood_texture.h"
+
+namespace cogbaxter::vision {
+
+namespace {
+
+// Nothing nearer than this is drawn: it keeps projected coordinates of faces that reach behind
+// the camera (a table under a low camera) within a few thousand pixels.
+constexpr double kNearPlane = 0.01;
+
+// ITU-R BT.601 luma, the weights OpenCV's RGB2GRAY uses, so the detector's conversion of a
+// colour frame gives the same grey the renderer would have drawn.
+constexpr double kLuma[3] = {0.299, 0.587, 0.114};
+
+inline std::uint8_t to_byte(float v) {
+  return static_cast<std::uint8_t>(v >= 254.5f ? 255.0f : v + 0.5f);
+}
+
+int level_for(double texels_per_pixel, int levels) {
+  if (!(texels_per_pixel > 1.0)) return 0;
+  const int level = static_cast<int>(std::floor(std::log2(texels_per_pixel) + 0.5));
+  return std::clamp(level, 0, levels - 1);
+}
+
+// Index of the box corner with the given signs (+1/-1) along x, y, z.
+int corner_index(const int sign[3]) {
+  return (sign[0] > 0 ? 1 : 0) | (sign[1] > 0 ? 2 : 0) | (sign[2] > 0 ? 4 : 0);
+}
+
+struct ClipVertex {
+  Eigen::Vector3d p;
+  int key;  // the box corner it is, or a code for an edge point: keeps shared edges identical
+};
+
+// Clips a convex polygon to z >= kNearPlane. Intersections are computed from the endpoint
+// with the lower key, so two faces sharing an edge clip it to exactly the same point.
+int clip_near(const ClipVertex* in, int n, ClipVertex* out) {
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const ClipVertex& a = in[i];
+    const ClipVertex& b = in[(i + 1) % n];
+    const bool a_in = a.p.z() >= kNearPlane, b_in = b.p.z() >= kNearPlane;
+    if (a_in) out[m++] = a;
+    if (a_in != b_in) {
+      const ClipVertex& lo = a.key < b.key ? a : b;
+      const ClipVertex& hi = a.key < b.key ? b : a;
+      const double s = (kNearPlane - lo.p.z()) / (hi.p.z() - lo.p.z());
+      out[m++] = {lo.p + s * (hi.p - lo.p), 64 + 8 * lo.key + hi.key};
+    }
+  }
+  return m;
+}
+
+}  // namespace
+
+void validate_options(const RenderOptions& o) {
+  auto fail = [](const std::string& message) {
+    throw std::invalid_argument("RenderOptions: " + message);
+  };
+  if (!std::isfinite(o.brightness) || o.brightness < 0.0 || o.brightness > 10.0) {
+    fail("brightness must be in [0, 10], got " + std::to_string(o.brightness));
+  }
+  if (!std::isfinite(o.ambient) || o.ambient < 0.0 || o.ambient > 1.0) {
+    fail("ambient must be in [0, 1], got " + std::to_string(o.ambient));
+  }
+  if (!o.light_direction_World.allFinite() || o.light_direction_World.norm() < 1e-9) {
+    fail("light_direction_World must be a finite, non-zero vector");
+  }
+  if (!std::isfinite(o.noise_sigma) || o.noise_sigma < 0.0 || o.noise_sigma > 64.0) {
+    fail("noise_sigma must be in [0, 64] grey levels, got " + std::to_string(o.noise_sigma));
+  }
+  if (!std::isfinite(o.blur_sigma) || o.blur_sigma < 0.0 || o.blur_sigma > 10.0) {
+    fail("blur_sigma must be in [0, 10] pixels, got " + std::to_string(o.blur_sigma));
+  }
+}
+
+Renderer::Renderer(const CameraModel& camera, bool color)
+    : camera_(camera),
+      channels_(color ? 3 : 1),
+      width_(camera.width()),
+      height_(camera.height()),
+      distorted_(!camera.distortion().is_zero()) {
+  // Build the shared textures now rather than inside the first frame.
+  (void)GlyphAtlas::printable_ascii();
+  (void)WoodTexture::instance();
+  (void)NoisePool::instance();
+  const double fx = camera.fx(), fy = camera.fy();
+  if (!distorted_) {
+    ideal_width_ = width_;
+    ideal_height_ = height_;
+    ideal_cx_ = camera.cx();
+    ideal_cy_ = camera.cy();
+    ray_x_.resize(width_);
+    ray_y_.resize(height_);
+    for (int x = 0; x < width_; ++x) ray_x_[x] = static_cast<float>((x - camera.cx()) / fx);
+    for (int y = 0; y < height_; ++y) ray_y_[y] = static_cast<float>((y - camera.cy()) / fy);
+  } else {
+    const std::size_t n = static_cast<std::size_t>(width_) * height_;
+    ray_x_.resize(n);
+    ray_y_.resize(n);
+    double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x;
+    double min_y = min_x, max_y = -min_x;
+    for (int y = 0; y < height_; ++y) {
+      for (int x = 0; x < width_; ++x) {
+        const Eigen::Vector2d r = camera.undistort(Eigen::Vector2d(x, y));
+        const std::size_t i = static_cast<std::size_t>(y) * width_ + x;
+        ray_x_[i] = static_cast<float>(r.x());
+        ray_y_[i] = static_cast<float>(r.y());
+        min_x = std::min(min_x, fx * r.x());
+        max_x = std::max(max_x, fx * r.x());
+        min_y = std::min(min_y, fy * r.y());
+        max_y = std::max(max_y, fy * r.y());
+      }
+    }
+    // The ideal raster has the central pixel density and covers every output ray, plus one
+    // pixel of margin.
+    ideal_cx_ = 1.0 - std::floor(min_x);
+    ideal_cy_ = 1.0 - std::floor(min_y);
+    ideal_width_ = static_cast<int>(std::ceil(max_x + ideal_cx_)) + 2;
+    ideal_height_ = static_cast<int>(std::ceil(max_y + ideal_cy_)) + 2;
+    gather_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const long gx = std::lround(fx * ray_x_[i] + ideal_cx_);
+      const long gy = std::lround(fy * ray_y_[i] + ideal_cy_);
+      gather_[i] = static_cast<std::int32_t>(gy * ideal_width_ + gx);
+    }
+  }
+  const std::size_t ideal = static_cast<std::size_t>(ideal_width_) * ideal_height_;
+  depth_.assign(ideal, 0.0f);
+  ids_.assign(ideal, -1);
+  row_ids_.resize(width_);
+  row_y_.resize(width_);
+  row_u_.resize(width_);
+  row_v_.resize(width_);
+  row_index_.resize(width_);
+  row_paper_.resize(width_);
+  row_ink_.resize(width_);
+}
+
+void Renderer::rasterize(const Eigen::Vector2d* v, int count, double A, double B, double C,
+                         std::int32_t id) {
+  // Edges with endpoints in canonical order (by y, then x), so that an edge shared by two
+  // faces gives both the same crossings; horizontal edges never cross a pixel row.
+  struct Edge {
+    double y0, y1, x0, slope;
+  };
+  Edge edges[5];
+  int n = 0;
+  double ymin = v[0].y(), ymax = v[0].y();
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector2d* p = &v[i];
+    const Eigen::Vector2d* q = &v[(i + 1) % count];
+    if (p->y() > q->y() || (p->y() == q->y() && p->x() > q->x())) std::swap(p, q);
+    ymin = std::min(ymin, p->y());
+    ymax = std::max(ymax, q->y());
+    if (p->y() == q->y()) continue;
+    edges[n++] = {p->y(), q->y(), p->x(), (q->x() - p->x()) / (q->y() - p->y())};
+  }
+  // Pixel centres sit at integer coordinates; a pixel is covered if its centre is inside, with
+  // the half-open rule (left and top edges in, right and bottom out).
+  const int y_begin = std::max(0, static_cast<int>(std::ceil(ymin)));
+  const int y_end = std::min(ideal_height_, static_cast<int>(std::ceil(ymax)));
+  const float a = static_cast<float>(A);
+  for (int y = y_begin; y < y_end; ++y) {
+    double xl = std::numeric_limits<double>::infinity(), xr = -xl;
+    for (int i = 0; i < n; ++i) {
+      const Edge& e = edges[i];
+      if (!(e.y0 <= y && y < e.y1)) continue;
+      const double x = e.x0 + (y - e.y0) * e.slope;
+      xl = std::min(xl, x);
+      xr = std::max(xr, x);
+    }
+    if (!(xl < xr)) continue;
+    const int xs = std::max(0, static_cast<int>(std::ceil(xl)));
+    const int xe = std::min(ideal_width_, static_cast<int>(std::ceil(xr)));
+    if (xs >= xe) continue;
+    const std::size_t row = static_cast<std::size_t>(y) * ideal_width_;
+    kernels::depth_span(depth_.data() + row, ids_.data() + row, xs, xe, a,
+                        static_cast<float>(B * y + C), id);
+  }
+}
+
+void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& scene,
+                           const RenderOptions& options) {
+  const GlyphAtlas& atlas = GlyphAtlas::printable_ascii();
+  const WoodTexture& wood = WoodTexture::instance();
+  const Eigen::Matrix3d R_WC = X_WorldCamera.topLeftCorner<3, 3>();
+  const Eigen::Vector3d p_WC = X_WorldCamera.topRightCorner<3, 1>();
+  const Eigen::Matrix3d R_CW = R_WC.transpose();
+  const Eigen::Vector3d light_W = options.light_direction_World.normalized();
+  const double fx = camera_.fx(), fy = camera_.fy();
+  const double scale = 255.0 * options.brightness;
+
+  if (faces_.size() < kFacesPerBox * scene.count) faces_.resize(kFacesPerBox * scene.count);
+  std::fill(depth_.begin(), depth_.end(), 0.0f);
+  std::fill(ids_.begin(), ids_.end(), -1);
+
+  for (std::size_t i = 0; i < scene.count; ++i) {
+    const Eigen::Matrix4d X_WB = scene.X_WorldBox(i);
+    const Eigen::Matrix3d R_WB = X_WB.topLeftCorner<3, 3>();
+    const Eigen::Matrix3d R_CB = R_CW * R_WB;
+    const Eigen::Vector3d p_CB = R_CW * (X_WB.topRightCorner<3, 1>() - p_WC);
+    const Eigen::Vector3d half(scene.size[3 * i] / 2, scene.size[3 * i + 1] / 2,
+                               scene.size[3 * i + 2] / 2);
+    Eigen::Vector3d corners[8];
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d s((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
+      corners[k] = p_CB + R_CB * s.cwiseProduct(half);
+    }
+    const auto kind = static_cast<BoxKind>(scene.kind[i]);
+    const std::uint8_t* rgb = scene.color + 3 * i;
+
+    for (int f = 0; f < kFacesPerBox; ++f) {
+      const FaceAxes& axes = kFaceAxes[f];
+      const Eigen::Vector3d n = R_CB.col(axes.normal_axis) * axes.normal_sign;
+      const Eigen::Vector3d right = R_CB.col(axes.right_axis) * axes.right_sign;
+      const Eigen::Vector3d up = R_CB.col(axes.up_axis) * axes.up_sign;
+      const Eigen::Vector3d p = p_CB + n * half[axes.normal_axis];
+      const double np = n.dot(p);
+      if (!(np < -1e-12)) continue;  // back-facing or edge-on
+
+      // The face's corners, counter-clockwise seen from outside: (-r,-u) (+r,-u) (+r,+u) (-r,+u).
+      ClipVertex polygon[4];
+      const int rs[4] = {-1, 1, 1, -1}, us[4] = {-1, -1, 1, 1};
+      for (int k = 0; k < 4; ++k) {
+        int sign[3];
+        sign[axes.normal_axis] = axes.normal_sign > 0 ? 1 : -1;
+        sign[axes.right_axis] = rs[k] * (axes.right_sign > 0 ? 1 : -1);
+        sign[axes.up_axis] = us[k] * (axes.up_sign > 0 ? 1 : -1);
+        const int key = corner_index(sign);
+        polygon[k] = {corners[key], key};
+      }
+      ClipVertex clipped[5];
+      const int count = clip_near(polygon, 4, clipped);
+      if (count < 3) continue;
+      Eigen::Vector2d projected[5];
+      double z_min = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < count; ++k) {
+        const Eigen::Vector3d& q = clipped[k].p;
+        projected[k] = {fx * q.x() / q.z() + ideal_cx_, fy * q.y() / q.z() + ideal_cy_};
+        z_min = std::min(z_min, q.z());
+      }
+
+      const std::int32_t id = static_cast<std::int32_t>(kFacesPerBox * i + f);
+      Face& face = faces_[id];
+      // Lambert with ambient, in the world frame where the lamp is.
+      const Eigen::Vector3d n_W = R_WB.col(axes.normal_axis) * axes.normal_sign;
+      const double lit = scale * (options.ambient + (1.0 - options.ambient) *
+                                                        std::max(0.0, -n_W.dot(light_W)));
+      auto set_colour = [&](float* target, const double albedo[3]) {
+        if (channels_ == 3) {
+          for (int c = 0; c < 3; ++c) target[c] = static_cast<float>(albedo[c] * lit);
+        } else {
+          target[0] = static_cast<float>(
+              (kLuma[0] * albedo[0] + kLuma[1] * albedo[1] + kLuma[2] * albedo[2]) * lit);
+        }
+      };
+      const double colour[3] = {rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0};
+      set_colour(face.base, colour);
+      for (int c = 0; c < 3; ++c) face.forms.W[c] = static_cast<float>(n[c]);
+
+      const double extent_r = 2.0 * half[axes.right_axis];
+      const double extent_u = 2.0 * half[axes.up_axis];
+      // u = ((P - p) . axis) / unit for the hit point P, as a ratio of linear forms in d.
+      auto set_uv = [&](const Eigen::Vector3d& axis, double unit, double offset, float* target) {
+        const Eigen::Vector3d form = (np * axis - p.dot(axis) * n) / unit + offset * n;
+        for (int c = 0; c < 3; ++c) target[c] = static_cast<float>(form[c]);
+      };
+
+      const std::int32_t glyph = scene.glyphs[kFacesPerBox * i + f];
+      if (kind == BoxKind::kBlock && glyph != 0) {
+        if (!atlas.contains(glyph)) {
+          throw std::invalid_argument(
+              "glyphs[" + std::to_string(i) + ", " + std::to_string(f) + "] = " +
+              std::to_string(glyph) + " (" + GlyphAtlas::name(glyph) +
+              ") cannot be printed: labels use printable ASCII ('!' to '~')");
+        }
+        const double unit = std::min(extent_r, extent_u);
+        face.shading = Shading::kLabel;
+        set_uv(right, unit, 0.0, face.forms.U);
+        set_uv(up, unit, 0.0, face.forms.V);
+        set_colour(face.paper, label::kPaperRgb);
+        set_colour(face.ink, label::kInkRgb);
+        // Pixel footprint in label units: from the projected edges when the whole face is in
+        // front of the near plane, else from the nearest depth.
+        double units_per_pixel = z_min / (fx * unit);
+        const bool unclipped = count == 4 && std::all_of(clipped, clipped + 4, [](const ClipVertex& c) {
+          return c.key < 8;
+        });
+        if (unclipped) {
+          double px_per_unit = std::numeric_limits<double>::infinity();
+          for (int k = 0; k < 4; ++k) {
+            const double length = (projected[(k + 1) % 4] - projected[k]).norm();
+            const double units = (k % 2 == 0 ? extent_r : extent_u) / unit;
+            px_per_unit = std::min(px_per_unit, length / units);
+          }
+          units_per_pixel = 1.0 / std::max(px_per_unit, 1e-9);
+        }
+        face.aa = static_cast<float>(std::max(units_per_pixel, 1e-6));
+        const int level = level_for(GlyphAtlas::kSize * units_per_pixel / label::kGlyphBox,
+                                    GlyphAtlas::kLevels);
+        face.texture = atlas.level(glyph, level);
+        face.texture_log2 = 7 - level;  // kSize = 128 = 2^7
+      } else if (kind == BoxKind::kTable) {
+        face.shading = Shading::kWood;
+        const int level = level_for(z_min / fx / WoodTexture::kTexelSize, WoodTexture::kLevels);
+        const double unit = WoodTexture::kTexelSize * (1 << level);
+        // A different part of the texture for each table, and a positive offset so texel
+        // indices truncate like floor.
+        const double offset_u = 65536.0 + static_cast<double>((i * 389) % 1024);
+        const double offset_v = 65536.0 + static_cast<double>((i * 211) % 512);
+        set_uv(right, unit, offset_u, face.forms.U);
+        set_uv(up, unit, offset_v, face.forms.V);
+        face.texture = wood.level(level);
+        face.texture_log2 = WoodTexture::kWidthLog2 - level;
+        face.texture_height_log2 = WoodTexture::kHeightLog2 - level;
+        for (int c = 0; c < channels_; ++c) {
+          face.gain[c] = static_cast<int>(std::lround(face.base[c] * 256.0 / 255.0));
+        }
+      } else {
+        face.shading = Shading::kFlat;
+      }
+
+      // Inverse depth over the ideal raster: 1/z = (n . d) / (n . p), d the pixel's ray.
+      const double A = n.x() / (fx * np);
+      const double B = n.y() / (fy * np);
+      const double C = (n.z() - n.x() * ideal_cx_ / fx - n.y() * ideal_cy_ / fy) / np;
+      rasterize(projected, count, A, B, C, id);
+    }
+  }
+}
+
+template <int kChannels>
+void Renderer::shade_run(const Face& face, const float* rx, const float* ry, int n,
+                         std::uint8_t* out) {
+  if (face.shading == Shading::kFlat) {
+    std::uint8_t value[kChannels];
+    for (int c = 0; c < kChannels; ++c) value[c] = to_byte(face.base[c]);
+    for (int k = 0; k < n; ++k) {
+      for (int c = 0; c < kChannels; ++c) out[k * kChannels + c] = value[c];
+    }
+    return;
+  }
+  if (face.shading == Shading::kWood) {
+    kernels::texel_indices(face.forms, rx, ry, n, face.texture_log2, face.texture_height_log2,
+                           row_index_.data());
+    kernels::shade_texels(face.texture, row_index_.data(), n, face.gain, kChannels, out);
+    return;
+  }
+  // Label: the ring and paper everywhere, then the glyph where it can be.
+  constexpr float kGlyphHalf = static_cast<float>(label::kGlyphBox / 2);
+  constexpr float kInvGlyph = static_cast<float>(1.0 / label::kGlyphBox);
+  float* u = row_u_.data();
+  float* v = row_v_.data();
+  float* paper = row_paper_.data();
+  float* ink = row_ink_.data();
+  kernels::face_uv(face.forms, rx, ry, n, u, v);
+  kernels::label_coverage(u, v, n, 1.0f / face.aa, paper, ink);
+  const int edge = 1 << face.texture_log2;
+  const int stride = edge + 2;  // the glyph level's zero frame
+  const float texels = static_cast<float>(edge);
+  const float reach = kGlyphHalf + face.aa;
+  for (int k = 0; k < n; ++k) {
+    if (std::abs(u[k]) >= reach || std::abs(v[k]) >= reach) continue;
+    // Bilinear ink coverage; texel centres at (i + 0.5) / edge, row 0 at the glyph's top.
+    // The clamp keeps lookups on the level's zero frame.
+    const float tx = std::clamp((u[k] * kInvGlyph + 0.5f) * texels - 0.5f, -1.0f, texels - 0.001f);
+    const float ty = std::clamp((0.5f - v[k] * kInvGlyph) * texels - 0.5f, -1.0f, texels - 0.001f);
+    const int x0 = static_cast<int>(std::floor(tx)), y0 = static_cast<int>(std::floor(ty));
+    const float ax = tx - x0, ay = ty - y0;
+    const std::uint8_t* t0 = face.texture + y0 * stride + x0;
+    const std::uint8_t* t1 = t0 + stride;
+    const float top = t0[0] + (t0[1] - t0[0]) * ax;
+    const float bottom = t1[0] + (t1[1] - t1[0]) * ax;
+    ink[k] = std::max(ink[k], (top + (bottom - top) * ay) * (1.0f / 255.0f));
+  }
+  for (int c = 0; c < kChannels; ++c) {
+    kernels::blend_label(paper, ink, n, face.base[c], face.paper[c], face.ink[c], out + c, kChannels);
+  }
+}
+
+template <int kChannels>
+void Renderer::shade(std::uint8_t* out, const RenderOptions& options) {
+  std::uint8_t background[kChannels];
+  if (kChannels == 3) {
+    for (int c = 0; c < 3; ++c) {
+      background[c] = to_byte(static_cast<float>(options.background[c] * options.brightness));
+    }
+  } else {
+    const double grey = kLuma[0] * options.background[0] + kLuma[1] * options.background[1] +
+                        kLuma[2] * options.background[2];
+    background[0] = to_byte(static_cast<float>(grey * options.brightness));
+  }
+  for (int y = 0; y < height_; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * width_;
+    const std::int32_t* ids;
+    const float* rx;
+    const float* ry;
+    if (distorted_) {
+      kernels::gather_ids(ids_.data(), gather_.data() + row, width_, row_ids_.data());
+      ids = row_ids_.data();
+      rx = ray_x_.data() + row;
+      ry = ray_y_.data() + row;
+    } else {
+      ids = ids_.data() + row;
+      std::fill(row_y_.begin(), row_y_.end(), ray_y_[y]);
+      rx = ray_x_.data();
+      ry = row_y_.data();
+    }
+    std::uint8_t* line = out + row * kChannels;
+    int x = 0;
+    while (x < width_) {
+      const std::int32_t id = ids[x];
+      const int end = x + kernels::run_length(ids + x, width_ - x);
+      if (id < 0) {
+        for (int k = x; k < end; ++k) {
+          for (int c = 0; c < kChannels; ++c) line[k * kChannels + c] = background[c];
+        }
+      } else {
+        shade_run<kChannels>(faces_[id], rx + x, ry + x, end - x, line + x * kChannels);
+      }
+      x = end;
+    }
+  }
+}
+
+void Renderer::render(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& scene,
+                      const RenderOptions& options, std::uint8_t* out) {
+  Eigen::Matrix<double, 4, 4, Eigen::RowMajor> X_row = X_WorldCamera;
+  validate_rigid(X_row.data(), "X_WorldCamera");
+  validate_scene(scene);
+  validate_options(options);
+  setup_faces(X_WorldCamera, scene, options);
+  rendered_ = true;
+  if (channels_ == 3) {
+    shade<3>(out, options);
+  } else {
+    shade<1>(out, options);
+  }
+  if (options.blur_sigma > 0.0) {
+    cv::Mat image(height_, width_, CV_8UC(channels_), out);
+    cv::GaussianBlur(image, image, cv::Size(0, 0), options.blur_sigma, options.blur_sigma,
+                     cv::BORDER_REPLICATE);
+  }
+  add_gaussian_noise(out, static_cast<std::size_t>(height_),
+                     static_cast<std::size_t>(width_) * channels_, options.noise_sigma, options.seed);
+}
+
+void Renderer::face_ids(std::int32_t* out) const {
+  const std::size_t n = static_cast<std::size_t>(width_) * height_;
+  if (!rendered_) {
+    std::fill(out, out + n, -1);
+  } else if (distorted_) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = ids_[gather_[i]];
+  } else {
+    std::copy(ids_.begin(), ids_.end(), out);
+  }
+}
+
+}  // namespace cogbaxter::vision

@@ -1,0 +1,128 @@
+#pragma once
+// A software rasteriser for box scenes: the simulated camera frames the detector sees, and
+// third-person views of the workspace (any CameraModel, any pose).
+//
+// How a frame is made (all buffers are allocated at construction; a frame allocates nothing
+// unless the scene has more boxes than any before):
+//  1. Visibility. Every box face turned towards the camera is clipped at the near plane and
+//     scan-converted into an ideal pinhole raster (depth buffer of inverse depth, face-id
+//     buffer). Spans are computed from canonically ordered shared box corners, so neighbouring
+//     faces of a box tile the image without cracks or double coverage.
+//  2. Shading, once per output pixel. With lens distortion, each output pixel looks up the face
+//     id at its undistorted position (a precomputed gather), and every pixel evaluates its own
+//     exact ray, so textures and label edges are placed through the real lens model. Faces are
+//     flat-shaded (Lambert + ambient) with a per-frame brightness gain. Labels (the ring and
+//     glyph of label.h) are anti-aliased: the ring analytically, the glyph by a bilinear
+//     lookup in the mip level matching the face's pixel footprint. Tables get wood grain.
+//  3. Sensor. Optional Gaussian blur (the optics), then seeded Gaussian noise per pixel and
+//     channel, rounding and saturation to 8 bits.
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "vision/box_scene.h"
+#include "vision/camera.h"
+#include "vision/raster_kernels.h"
+
+namespace cogbaxter::vision {
+
+/// Lighting and sensor settings of one frame.
+struct RenderOptions {
+  /// Exposure gain: 1 is nominal, 0.4 a dim room, 1.2 bright (saturates the labels' paper).
+  double brightness = 1.0;
+  /// Fraction of the light a face gets when turned away from the lamp.
+  double ambient = 0.35;
+  /// The direction the light travels, world frame (normalised on use); default from above.
+  Eigen::Vector3d light_direction_World{0.25, 0.15, -1.0};
+  /// Sensor noise, standard deviation in grey levels (0..64).
+  double noise_sigma = 0.0;
+  /// Optical blur, Gaussian standard deviation in pixels (0 = none, up to 10).
+  double blur_sigma = 0.0;
+  /// Seed of the noise stream: the same seed gives the same frame.
+  std::uint64_t seed = 0;
+  /// RGB of pixels that see no box (the floor, far away).
+  std::array<std::uint8_t, 3> background{58, 60, 64};
+};
+
+/// @throws std::invalid_argument naming the first out-of-range field.
+void validate_options(const RenderOptions& options);
+
+/// Renders box scenes for one camera. Not thread-safe: one renderer per thread.
+class Renderer {
+ public:
+  /// A renderer producing `color` (RGB, 3 channels) or grey (1 channel) frames for `camera`.
+  explicit Renderer(const CameraModel& camera, bool color = false);
+
+  const CameraModel& camera() const { return camera_; }
+  bool color() const { return channels_ == 3; }
+  int channels() const { return channels_; }
+
+  /// Renders `scene` seen from X_WorldCamera (the camera's optical frame in the world) into
+  /// `out`: height x width x channels bytes, row-major (RGB interleaved when in colour).
+  /// Glyphs are printed on blocks only; other kinds ignore their glyphs.
+  /// @throws std::invalid_argument if X_WorldCamera is not rigid, the scene or options are
+  ///         invalid, or a block glyph is not drawable (printable ASCII, '!' to '~').
+  void render(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& scene,
+              const RenderOptions& options, std::uint8_t* out);
+
+  /// For each output pixel of the last frame, the face it sees as box * 6 + face (face in
+  /// the order of BoxFace), or -1 for background. `out` holds width x height values. Before any
+  /// render every pixel is -1.
+  void face_ids(std::int32_t* out) const;
+
+ private:
+  enum class Shading : std::uint8_t { kFlat, kLabel, kWood };
+
+  // Everything the shading pass needs about one visible face; u and v of a pixel whose
+  // undistorted ray is d = (x, y, 1) are (d.U)/(d.W) and (d.V)/(d.W).
+  struct Face {
+    kernels::FaceForms forms;
+    Shading shading;
+    float base[3];   // lit colour: flat faces, and the block colour around a label
+    float paper[3];  // lit label paper
+    float ink[3];    // lit label ink
+    int gain[3];     // wood: lit tint per channel, 1/256 units per texture level
+    float aa;        // label units per pixel: the width of anti-aliased edges
+    const std::uint8_t* texture;  // glyph mip level (label) or wood mip level
+    int texture_log2;             // log2 of the level's width (wood) or edge (glyph)
+    int texture_height_log2;
+  };
+
+  void setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& scene,
+                   const RenderOptions& options);
+  void rasterize(const Eigen::Vector2d* vertices, int count, double A, double B, double C,
+                 std::int32_t id);
+  template <int kChannels>
+  void shade(std::uint8_t* out, const RenderOptions& options);
+  template <int kChannels>
+  void shade_run(const Face& face, const float* rx, const float* ry, int n, std::uint8_t* out);
+
+  CameraModel camera_;
+  int channels_;
+  int width_;
+  int height_;
+  // The ideal pinhole raster the visibility pass draws into; with no distortion it is the
+  // output raster itself.
+  bool distorted_;
+  int ideal_width_;
+  int ideal_height_;
+  double ideal_cx_;
+  double ideal_cy_;
+  std::vector<float> depth_;           // inverse depth, 0 = nothing
+  std::vector<std::int32_t> ids_;      // face id, -1 = nothing
+  std::vector<std::int32_t> gather_;   // output pixel -> ideal pixel (distorted only)
+  std::vector<float> ray_x_;           // undistorted x per output pixel (distorted) or column
+  std::vector<float> ray_y_;           // undistorted y per output pixel (distorted) or row
+  // Per-frame scratch.
+  std::vector<Face> faces_;            // indexed by face id
+  std::vector<std::int32_t> row_ids_;
+  std::vector<float> row_y_;
+  std::vector<float> row_u_, row_v_, row_paper_, row_ink_;
+  std::vector<std::int32_t> row_index_;
+  bool rendered_ = false;
+};
+
+}  // namespace cogbaxter::vision

@@ -1,0 +1,367 @@
+// Bindings of cpp/vision as cogbaxter._core.vision. Arguments are adapted and checked here
+// (shapes, dtypes, contiguity: no hidden copies); the public wrapper is cogbaxter.vision.
+
+#include "vision/vision_py.h"
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <string>
+
+#include "common/numpy.h"
+#include "vision/box_scene.h"
+#include "vision/camera.h"
+#include "vision/detector.h"
+#include "vision/glyph_atlas.h"
+#include "vision/renderer.h"
+
+namespace py = pybind11;
+namespace np = cogbaxter::numpy;
+using cogbaxter::vision::BoxSceneView;
+using cogbaxter::vision::CameraModel;
+using cogbaxter::vision::Detection;
+using cogbaxter::vision::Detector;
+using cogbaxter::vision::DetectorConfig;
+using cogbaxter::vision::Distortion;
+using cogbaxter::vision::Renderer;
+using cogbaxter::vision::RenderOptions;
+
+namespace {
+
+template <typename T>
+using Array = py::array_t<T, py::array::c_style>;
+
+// A batch of points: (n, dim) or a single (dim,) point; returns the count and whether the
+// input was a single point (the result then drops its leading axis too).
+std::pair<py::ssize_t, bool> point_batch(const Array<double>& a, py::ssize_t dim, const char* name) {
+  if (a.ndim() == 1) {
+    np::require_shape(a, {dim}, name);
+    return {1, true};
+  }
+  np::require_shape(a, {np::kAny, dim}, name);
+  return {a.shape(0), false};
+}
+
+template <typename F>
+py::array_t<double> map_points(py::handle points, py::ssize_t in_dim, py::ssize_t out_dim,
+                               const char* name, F&& f) {
+  const auto in = np::as_array<double>(points, name);
+  const auto [n, single] = point_batch(in, in_dim, name);
+  np::require_finite(in, name);
+  py::array_t<double> out = single ? py::array_t<double>({out_dim})
+                                   : py::array_t<double>({n, out_dim});
+  const double* src = in.data();
+  double* dst = out.mutable_data();
+  for (py::ssize_t i = 0; i < n; ++i) f(src + i * in_dim, dst + i * out_dim, i);
+  return out;
+}
+
+Distortion distortion_from(const std::array<double, 5>& k) { return {k[0], k[1], k[2], k[3], k[4]}; }
+
+// The scene's five arrays as a view; every array is used in place.
+struct SceneArrays {
+  Array<double> pose, size;
+  Array<std::uint8_t> color;
+  Array<std::int32_t> glyphs, kind;
+  BoxSceneView view;
+};
+
+SceneArrays scene_arrays(py::handle pose, py::handle size, py::handle color, py::handle glyphs,
+                         py::handle kind) {
+  SceneArrays s{np::as_array<double>(pose, "pose"), np::as_array<double>(size, "size"),
+                np::as_array<std::uint8_t>(color, "color"),
+                np::as_array<std::int32_t>(glyphs, "glyphs"), np::as_array<std::int32_t>(kind, "kind"),
+                {}};
+  np::require_shape(s.kind, {np::kAny}, "kind");
+  const py::ssize_t n = s.kind.shape(0);
+  np::require_shape(s.pose, {n, 4, 4}, "pose");
+  np::require_shape(s.size, {n, 3}, "size");
+  np::require_shape(s.color, {n, 3}, "color");
+  np::require_shape(s.glyphs, {n, 6}, "glyphs");
+  s.view = {s.pose.data(), s.size.data(), s.color.data(), s.glyphs.data(), s.kind.data(),
+            static_cast<std::size_t>(n)};
+  return s;
+}
+
+std::string code_point_string(std::int32_t cp) {
+  // Labels are printable ASCII, so one char is the whole UTF-8 encoding.
+  return std::string(1, static_cast<char>(cp));
+}
+
+std::vector<std::int32_t> alphabet_from(const std::string& letters) {
+  std::vector<std::int32_t> out;
+  for (unsigned char c : letters) {
+    if (c >= 0x80) {
+      throw py::value_error("alphabet: only printable ASCII glyphs can be printed on labels");
+    }
+    out.push_back(c);
+  }
+  return out;
+}
+
+py::tuple detect(Detector& detector, py::handle image_obj) {
+  const auto image = np::as_array<std::uint8_t>(image_obj, "image");
+  const CameraModel& camera = detector.camera();
+  const int channels = np::require_image(image, "image", camera.height(), camera.width(), {1, 3});
+  std::vector<Detection> found;
+  {
+    py::gil_scoped_release release;
+    found = detector.detect(image.data(), channels);
+  }
+  const auto m = static_cast<py::ssize_t>(found.size());
+  Array<std::int32_t> code({m}), best({m});
+  Array<double> score({m}), corners({m, py::ssize_t{4}, py::ssize_t{2}});
+  Array<double> X({m, py::ssize_t{4}, py::ssize_t{4}}), p({m, py::ssize_t{3}});
+  Array<double> yaw({m}), view({m}), rms({m});
+  for (py::ssize_t i = 0; i < m; ++i) {
+    const Detection& d = found[static_cast<std::size_t>(i)];
+    code.mutable_at(i) = d.code_point;
+    best.mutable_at(i) = d.best_code_point;
+    score.mutable_at(i) = d.score;
+    for (int k = 0; k < 4; ++k) {
+      corners.mutable_at(i, k, 0) = d.corners[k].x();
+      corners.mutable_at(i, k, 1) = d.corners[k].y();
+    }
+    for (int r = 0; r < 4; ++r) {
+      for (int c = 0; c < 4; ++c) X.mutable_at(i, r, c) = d.X_CameraFace(r, c);
+    }
+    for (int k = 0; k < 3; ++k) p.mutable_at(i, k) = d.p_CameraBlock[k];
+    yaw.mutable_at(i) = d.yaw;
+    view.mutable_at(i) = d.view_angle;
+    rms.mutable_at(i) = d.edge_rms;
+  }
+  return py::make_tuple(code, best, score, corners, X, p, yaw, view, rms);
+}
+
+}  // namespace
+
+void register_vision(py::module_& m) {
+  py::class_<CameraModel>(m, "CameraModel",
+                          "A pinhole camera with plumb-bob distortion in the OpenCV optical frame "
+                          "(z forward, x right, y down; pixel centres at integers). Immutable.")
+      .def(py::init([](int width, int height, double fx, double fy, double cx, double cy,
+                       const std::array<double, 5>& distortion) {
+             return CameraModel(width, height, fx, fy, cx, cy, distortion_from(distortion));
+           }),
+           py::arg("width"), py::arg("height"), py::arg("fx"), py::arg("fy"), py::arg("cx"),
+           py::arg("cy"), py::arg("distortion") = std::array<double, 5>{0, 0, 0, 0, 0},
+           "Intrinsics in pixels; distortion (k1, k2, p1, p2, k3) in OpenCV's order. Raises "
+           "ValueError for a non-positive size or focal length, non-finite values, or a "
+           "distortion that is not invertible over the image.")
+      .def_static("baxter_hand", &CameraModel::baxter_hand, py::arg("width") = 640,
+                  py::arg("height") = 400,
+                  "Baxter's hand camera in one of its modes (1280x800, 960x600, 640x400, 480x300, "
+                  "384x240, 320x200): centred windows of the 1280x800 sensor with the 640x400 "
+                  "calibration's focal lengths and distortion.")
+      .def("window", &CameraModel::window, py::arg("x0"), py::arg("y0"), py::arg("width"),
+           py::arg("height"), "The sub-image with top-left pixel (x0, y0): same optics.")
+      .def("scaled", &CameraModel::scaled, py::arg("factor"),
+           "The same optics at factor times the resolution (0.5 = 2x2 binning).")
+      .def_property_readonly("width", &CameraModel::width)
+      .def_property_readonly("height", &CameraModel::height)
+      .def_property_readonly("fx", &CameraModel::fx)
+      .def_property_readonly("fy", &CameraModel::fy)
+      .def_property_readonly("cx", &CameraModel::cx)
+      .def_property_readonly("cy", &CameraModel::cy)
+      .def_property_readonly(
+          "distortion", [](const CameraModel& c) { return c.distortion().as_array(); },
+          "(k1, k2, p1, p2, k3).")
+      .def_property_readonly("intrinsic_matrix", &CameraModel::intrinsic_matrix, "K, 3x3.")
+      .def_property_readonly("max_radius", &CameraModel::max_radius,
+                             "Largest normalised radius projection accepts (covers the image).")
+      .def_property_readonly(
+          "field_of_view",
+          [](const CameraModel& c) {
+            const Eigen::Vector2d f = c.field_of_view();
+            return std::make_pair(f.x(), f.y());
+          },
+          "(horizontal, vertical) field of view, radians.")
+      .def(
+          "project",
+          [](const CameraModel& c, py::handle points) {
+            return map_points(points, 3, 2, "p_CameraPoints", [&](const double* p, double* q, py::ssize_t) {
+              Eigen::Vector2d pixel;
+              if (c.project(Eigen::Vector3d(p[0], p[1], p[2]), &pixel)) {
+                q[0] = pixel.x();
+                q[1] = pixel.y();
+              } else {
+                q[0] = q[1] = std::numeric_limits<double>::quiet_NaN();
+              }
+            });
+          },
+          py::arg("p_CameraPoints"),
+          "Pixels of points in the camera frame, (n, 3) -> (n, 2) (or (3,) -> (2,)); NaN for a "
+          "point behind the camera or outside the field the distortion model covers.")
+      .def(
+          "distort",
+          [](const CameraModel& c, py::handle points) {
+            return map_points(points, 2, 2, "normalized", [&](const double* p, double* q, py::ssize_t) {
+              const Eigen::Vector2d pixel = c.distort(Eigen::Vector2d(p[0], p[1]));
+              q[0] = pixel.x();
+              q[1] = pixel.y();
+            });
+          },
+          py::arg("normalized"), "Normalised (undistorted) image coordinates to pixels.")
+      .def(
+          "undistort",
+          [](const CameraModel& c, py::handle pixels) {
+            return map_points(pixels, 2, 2, "pixels", [&](const double* p, double* q, py::ssize_t) {
+              const Eigen::Vector2d n = c.undistort(Eigen::Vector2d(p[0], p[1]));
+              q[0] = n.x();
+              q[1] = n.y();
+            });
+          },
+          py::arg("pixels"), "Pixels to normalised (undistorted) image coordinates.")
+      .def(
+          "back_project",
+          [](const CameraModel& c, py::handle pixels, py::handle depth) {
+            const auto d = np::as_array<double>(depth, "depth");
+            np::require_finite(d, "depth");
+            const auto in = np::as_array<double>(pixels, "pixels");
+            const py::ssize_t n = point_batch(in, 2, "pixels").first;
+            if (d.size() != 1 && d.size() != n) {
+              throw py::value_error("depth: expected a scalar or one depth per pixel (" +
+                                    std::to_string(n) + "), got " + std::to_string(d.size()));
+            }
+            return map_points(pixels, 2, 3, "pixels", [&](const double* p, double* q, py::ssize_t i) {
+              const Eigen::Vector3d point = c.back_project(
+                  Eigen::Vector2d(p[0], p[1]), d.data()[d.size() == 1 ? 0 : i]);
+              q[0] = point.x();
+              q[1] = point.y();
+              q[2] = point.z();
+            });
+          },
+          py::arg("pixels"), py::arg("depth"),
+          "Points in the camera frame seen at pixels, at the given depth (z), (n, 2) -> (n, 3).")
+      .def(
+          "rays",
+          [](const CameraModel& c, py::handle pixels) {
+            return map_points(pixels, 2, 3, "pixels", [&](const double* p, double* q, py::ssize_t) {
+              const Eigen::Vector3d r = c.ray(Eigen::Vector2d(p[0], p[1]));
+              q[0] = r.x();
+              q[1] = r.y();
+              q[2] = r.z();
+            });
+          },
+          py::arg("pixels"), "Unit ray directions in the camera frame, (n, 2) -> (n, 3).")
+      .def("__repr__", &CameraModel::describe);
+
+  py::class_<RenderOptions>(m, "RenderOptions", "Lighting and sensor settings of one frame.")
+      .def(py::init<>())
+      .def_readwrite("brightness", &RenderOptions::brightness)
+      .def_readwrite("ambient", &RenderOptions::ambient)
+      .def_property(
+          "light_direction_World",
+          [](const RenderOptions& o) { return o.light_direction_World; },
+          [](RenderOptions& o, py::handle v) {
+            const auto a = np::checked_array<double>(v, "light_direction_World", {3});
+            o.light_direction_World = Eigen::Vector3d(a.data()[0], a.data()[1], a.data()[2]);
+          })
+      .def_readwrite("noise_sigma", &RenderOptions::noise_sigma)
+      .def_readwrite("blur_sigma", &RenderOptions::blur_sigma)
+      .def_readwrite("seed", &RenderOptions::seed)
+      .def_readwrite("background", &RenderOptions::background)
+      .def("validate", [](const RenderOptions& o) { cogbaxter::vision::validate_options(o); },
+           "Raises ValueError naming the first out-of-range field.");
+
+  py::class_<Renderer>(m, "Renderer",
+                       "Software rasteriser of box scenes for one camera (not thread-safe).")
+      .def(py::init<const CameraModel&, bool>(), py::arg("camera"), py::arg("color") = false)
+      .def_property_readonly("camera", &Renderer::camera)
+      .def_property_readonly("color", &Renderer::color)
+      .def_property_readonly("channels", &Renderer::channels)
+      .def(
+          "render",
+          [](Renderer& r, py::handle X_WorldCamera, py::handle pose, py::handle size,
+             py::handle color, py::handle glyphs, py::handle kind, const RenderOptions& options,
+             py::object out) {
+            const auto X = np::checked_array<double>(X_WorldCamera, "X_WorldCamera", {4, 4});
+            const SceneArrays scene = scene_arrays(pose, size, color, glyphs, kind);
+            const CameraModel& camera = r.camera();
+            py::array_t<std::uint8_t, py::array::c_style> image;
+            if (out.is_none()) {
+              image = r.channels() == 3
+                          ? Array<std::uint8_t>({camera.height(), camera.width(), 3})
+                          : Array<std::uint8_t>({camera.height(), camera.width()});
+            } else {
+              image = np::as_array<std::uint8_t>(out, "out");
+              np::require_image(image, "out", camera.height(), camera.width(), {r.channels()});
+              if (!image.writeable()) throw py::value_error("out: array is read-only");
+            }
+            const Eigen::Matrix4d X_WC =
+                Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(X.data());
+            std::uint8_t* pixels = image.mutable_data();
+            {
+              py::gil_scoped_release release;
+              r.render(X_WC, scene.view, options, pixels);
+            }
+            return image;
+          },
+          py::arg("X_WorldCamera"), py::arg("pose"), py::arg("size"), py::arg("color"),
+          py::arg("glyphs"), py::arg("kind"), py::arg("options"), py::arg("out") = py::none(),
+          "Renders the box scene (its five arrays, used in place) seen from X_WorldCamera; "
+          "returns `out` (filled) or a new (h, w) / (h, w, 3) uint8 array.")
+      .def(
+          "face_ids",
+          [](const Renderer& r) {
+            Array<std::int32_t> ids({r.camera().height(), r.camera().width()});
+            r.face_ids(ids.mutable_data());
+            return ids;
+          },
+          "Per pixel of the last frame: box * 6 + face, or -1 for background.");
+
+  py::class_<DetectorConfig>(m, "DetectorConfig", "Settings of a block detector.")
+      .def(py::init<>())
+      .def_property(
+          "alphabet",
+          [](const DetectorConfig& c) {
+            std::string s;
+            for (std::int32_t cp : c.alphabet) s += code_point_string(cp);
+            return s;
+          },
+          [](DetectorConfig& c, const std::string& letters) { c.alphabet = alphabet_from(letters); })
+      .def_readwrite("block_size", &DetectorConfig::block_size)
+      .def_readwrite("max_distance", &DetectorConfig::max_distance)
+      .def_readwrite("decimation", &DetectorConfig::decimation)
+      .def_readwrite("min_score", &DetectorConfig::min_score)
+      .def_readwrite("max_view_angle", &DetectorConfig::max_view_angle)
+      .def_readwrite("min_contrast", &DetectorConfig::min_contrast);
+
+  py::class_<Detector>(m, "Detector", "Block detector for one camera (not thread-safe).")
+      .def(py::init<const CameraModel&, const DetectorConfig&>(), py::arg("camera"),
+           py::arg("config"))
+      .def_property_readonly("camera", &Detector::camera)
+      .def_property_readonly("decimation", &Detector::decimation)
+      .def(
+          "statistics",
+          [](const Detector& d) {
+            static const char* const kNames[] = {"contrast", "edges", "straightness",
+                                                 "occluded", "oblique", "merged"};
+            const cogbaxter::vision::DetectorStatistics& s = d.statistics();
+            py::dict counts;
+            counts["contrast_tiles"] = s.contrast_tiles;
+            counts["candidates"] = s.candidates;
+            for (int i = 0; i < cogbaxter::vision::kRejectionCount; ++i) counts[kNames[i]] = s.rejected[i];
+            py::list rejections;
+            for (const auto& [why, centre] : s.rejections) {
+              rejections.append(py::make_tuple(kNames[static_cast<int>(why)], centre.x(), centre.y()));
+            }
+            return py::make_tuple(counts, rejections);
+          },
+          "Counts of the last frame's candidates by fate, and each rejected candidate as "
+          "(reason, x, y) with (x, y) its centre in pixels.")
+      .def("detect", &detect, py::arg("image"),
+           "Detects blocks; returns arrays (code_point, best_code_point, score, corners (m,4,2), "
+           "X_CameraFace (m,4,4), p_CameraBlock (m,3), yaw, view_angle, edge_rms).");
+
+  m.def(
+      "glyph_supported",
+      [](std::int32_t cp) { return cogbaxter::vision::GlyphAtlas::supported(cp); },
+      py::arg("code_point"), "Whether labels can print this code point.");
+  m.def("validate_scene", [](py::handle pose, py::handle size, py::handle color, py::handle glyphs,
+                             py::handle kind) {
+    cogbaxter::vision::validate_scene(scene_arrays(pose, size, color, glyphs, kind).view);
+  }, py::arg("pose"), py::arg("size"), py::arg("color"), py::arg("glyphs"), py::arg("kind"),
+     "Raises ValueError naming the first bad array, row and field of a box scene.");
+}
