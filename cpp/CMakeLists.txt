@@ -10,13 +10,12 @@ target_link_libraries(cogbaxter_common INTERFACE Eigen3::Eigen)
 
 add_subdirectory(kinematics)
 add_subdirectory(spatial)
+add_subdirectory(vision)
 
 # No link-time optimisation: the hot code lives in the static module libraries, which LTO of
 # the binding layer does not reach, and LTO would cost every rebuild ~20 s of linking.
 pybind11_add_module(_core MODULE NO_EXTRAS core_py.cc)
-target_sources(_core PRIVATE kinematics/kinematics_py.cc)
-target_sources(_core PRIVATE spatial/spatial_py.cc)
+target_sources(_core PRIVATE kinematics/kinematics_py.cc spatial/spatial_py.cc vision/vision_py.cc)
 target_link_libraries(_core PRIVATE cogbaxter_common cogbaxter::warnings)
-target_link_libraries(_core PRIVATE cogbaxter_kinematics)
-target_link_libraries(_core PRIVATE cogbaxter_spatial)
+target_link_libraries(_core PRIVATE cogbaxter_kinematics cogbaxter_spatial cogbaxter_vision)
 install(TARGETS _core LIBRARY DESTINATION cogbaxter)
