@@ -47,5 +47,10 @@ SCENARIOS: dict[str, Scenario] = {
             "two arms build towers in the symbolic blocks world under a TR program",
             "cogbaxter.scenarios.towers_symbolic:main",
         ),
+        Scenario(
+            "world",
+            "the simulated Baxter world of a scenario file, run open-loop; writes camera frames",
+            "cogbaxter.scenarios.world_run:main",
+        ),
     )
 }

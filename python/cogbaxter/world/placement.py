@@ -1,0 +1,95 @@
+"""Where a block may be put: free space on a table or on a stack, checked against every body.
+
+Whoever places a block in the simulated world (the scenario's initial layout, the human) puts
+it at rest just above its support, never into another body: the block's box, grown by a
+clearance, must not overlap any box of the scene's snapshot (blocks, arm links, gripper
+parts, the human's hand; a cylinder counts as its bounding box, which is conservative).
+Overlap is the separating-axis test for oriented boxes, vectorised over the scene's rows.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from cogbaxter.spatial import BoxScene
+from cogbaxter.world.layout import Table
+
+DROP_GAP = 0.001
+"""Height (m) above its support at which a placed block is let go: it settles at once."""
+
+
+def yaw_pose(x: float, y: float, z: float, yaw: float = 0.0) -> NDArray[np.float64]:
+    """A 4x4 pose at (x, y, z) turned by ``yaw`` about z."""
+    X = np.eye(4)
+    c, s = math.cos(yaw), math.sin(yaw)
+    X[:2, :2] = [[c, -s], [s, c]]
+    X[:3, 3] = (x, y, z)
+    return X
+
+
+def box_overlaps(
+    X_WorldA: NDArray[np.float64],
+    size_a: NDArray[np.float64],
+    X_WorldB: NDArray[np.float64],
+    size_b: NDArray[np.float64],
+) -> NDArray[np.bool_]:
+    """For each of the N boxes B (poses (N,4,4), sizes (N,3)), whether it overlaps box A.
+
+    Boxes that only touch count as overlapping; grow a box's size to demand clearance.
+    """
+    R_A = X_WorldA[:3, :3]
+    a = 0.5 * np.asarray(size_a, dtype=np.float64)
+    b = 0.5 * np.asarray(size_b, dtype=np.float64)  # (N, 3)
+    # B's axes and centre in A's frame: R[n, i, j] = A_i . B_j, t[n, i] = A_i . (cB - cA).
+    R = np.einsum("ki,nkj->nij", R_A, X_WorldB[:, :3, :3])
+    t = (X_WorldB[:, :3, 3] - X_WorldA[:3, 3]) @ R_A
+    absR = np.abs(R) + 1e-12
+    separated = np.any(np.abs(t) > a + np.einsum("nij,nj->ni", absR, b), axis=1)
+    tB = np.einsum("ni,nij->nj", t, R)
+    separated |= np.any(np.abs(tB) > np.einsum("nij,i->nj", absR, a) + b, axis=1)
+    for i in range(3):
+        i1, i2 = (i + 1) % 3, (i + 2) % 3
+        for j in range(3):
+            j1, j2 = (j + 1) % 3, (j + 2) % 3
+            distance = np.abs(t[:, i2] * R[:, i1, j] - t[:, i1] * R[:, i2, j])
+            reach = (
+                a[i1] * absR[:, i2, j]
+                + a[i2] * absR[:, i1, j]
+                + b[:, j1] * absR[:, i, j2]
+                + b[:, j2] * absR[:, i, j1]
+            )
+            separated |= distance > reach
+    return ~separated
+
+
+def space_is_free(
+    X_WorldBlock: NDArray[np.float64],
+    edge: float,
+    boxes: BoxScene,
+    ignore: Iterable[str],
+    clearance: float,
+) -> bool:
+    """Whether a cube of ``edge`` at ``X_WorldBlock``, grown by ``clearance`` on every side,
+    overlaps none of the scene snapshot's boxes other than those named in ``ignore``."""
+    ignored = set(ignore)
+    keep = np.array([i not in ignored for i in boxes.ids], dtype=bool)
+    if not keep.any():
+        return True
+    grown = np.full(3, edge + 2 * clearance)
+    return not bool(box_overlaps(X_WorldBlock, grown, boxes.pose[keep], boxes.size[keep]).any())
+
+
+def table_spots(
+    table: Table, edge: float, margin: float, spacing: float, rng: np.random.Generator
+) -> NDArray[np.float64]:
+    """Candidate block centres (x, y) over ``table``, ``margin`` + half an edge inside its
+    edges, about ``spacing`` apart, in a random order."""
+    spots = table.grid(spacing, edge / 2 + margin)
+    return spots[rng.permutation(len(spots))]
+
+
+__all__ = ["DROP_GAP", "box_overlaps", "space_is_free", "table_spots", "yaw_pose"]
