@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -53,15 +54,148 @@ bool contains(const btCollisionShape& shape, const btTransform& X_WorldShape,
   }
 }
 
+// Where a segment first enters one of the scene's shapes, computed exactly in double precision
+// (slabs for boxes, a quadratic for z-axis cylinders). Bullet's convex-cast ray test stops
+// millimetres short of a face or misses a thin box it meets at a grazing angle (a hand camera
+// looking along its own gripper's fingers), so visibility would disagree with what the renderer
+// draws of the same poses.
+struct Entry {
+  double t = std::numeric_limits<double>::infinity();  // segment parameter, 0..1
+  Eigen::Vector3d normal_Shape = Eigen::Vector3d::Zero();
+};
+
+// Entry into the box |x_i| <= half_i of a segment p + t d, t in [0, 1].
+std::optional<Entry> enter_box(const Eigen::Vector3d& p, const Eigen::Vector3d& d,
+                               const Eigen::Vector3d& half) {
+  double enter = 0.0, leave = 1.0;
+  int axis = -1;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-15) {
+      if (std::abs(p[i]) > half[i]) return std::nullopt;
+      continue;
+    }
+    double t0 = (-half[i] - p[i]) / d[i], t1 = (half[i] - p[i]) / d[i];
+    if (t0 > t1) std::swap(t0, t1);
+    if (t0 > enter) {
+      enter = t0;
+      axis = i;
+    }
+    leave = std::min(leave, t1);
+    if (enter > leave) return std::nullopt;
+  }
+  if (axis < 0) return std::nullopt;  // starts inside: such bodies are skipped anyway
+  Entry entry;
+  entry.t = enter;
+  entry.normal_Shape[axis] = d[axis] > 0 ? -1.0 : 1.0;
+  return entry;
+}
+
+// Entry into the cylinder x^2 + y^2 <= r^2, |z| <= h of a segment p + t d, t in [0, 1].
+std::optional<Entry> enter_cylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& d,
+                                    double r, double h) {
+  double enter = 0.0, leave = 1.0;
+  bool from_side = false, from_cap = false;
+  const double a = d.x() * d.x() + d.y() * d.y();
+  const double b = p.x() * d.x() + p.y() * d.y();
+  const double c = p.x() * p.x() + p.y() * p.y() - r * r;
+  if (a < 1e-30) {
+    if (c > 0) return std::nullopt;
+  } else {
+    const double disc = b * b - a * c;
+    if (disc < 0) return std::nullopt;
+    const double root = std::sqrt(disc);
+    const double t0 = (-b - root) / a, t1 = (-b + root) / a;
+    if (t0 > enter) {
+      enter = t0;
+      from_side = true;
+    }
+    leave = std::min(leave, t1);
+  }
+  if (std::abs(d.z()) < 1e-15) {
+    if (std::abs(p.z()) > h) return std::nullopt;
+  } else {
+    double t0 = (-h - p.z()) / d.z(), t1 = (h - p.z()) / d.z();
+    if (t0 > t1) std::swap(t0, t1);
+    if (t0 > enter) {
+      enter = t0;
+      from_cap = true;
+      from_side = false;
+    }
+    leave = std::min(leave, t1);
+  }
+  if (enter > leave || !(from_side || from_cap)) return std::nullopt;
+  Entry entry;
+  entry.t = enter;
+  if (from_cap) {
+    entry.normal_Shape.z() = d.z() > 0 ? -1.0 : 1.0;
+  } else {
+    const Eigen::Vector3d q = p + enter * d;
+    entry.normal_Shape = Eigen::Vector3d(q.x(), q.y(), 0).normalized();
+  }
+  return entry;
+}
+
+Eigen::Vector3d to_eigen(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+
+// Exact entry into `shape` posed at X_WorldShape of the segment from -> to (world frame), with
+// the entry normal in the world frame and, for a compound, the child entered. False if the
+// shape is not one of the scene's kinds (then Bullet's own test is used).
+bool enter_shape(const btCollisionShape& shape, const btTransform& X_WorldShape,
+                 const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                 std::optional<Entry>& entry, Eigen::Vector3d& normal_World, int& child) {
+  const btMatrix3x3& basis = X_WorldShape.getBasis();
+  Eigen::Matrix3d R_WorldShape;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) R_WorldShape(i, j) = basis[i][j];
+  }
+  const Eigen::Vector3d p = R_WorldShape.transpose() * (from - to_eigen(X_WorldShape.getOrigin()));
+  const Eigen::Vector3d d = R_WorldShape.transpose() * (to - from);
+  switch (shape.getShapeType()) {
+    case BOX_SHAPE_PROXYTYPE:
+      entry = enter_box(p, d,
+                        to_eigen(static_cast<const btBoxShape&>(shape).getHalfExtentsWithMargin()));
+      break;
+    case CYLINDER_SHAPE_PROXYTYPE: {
+      const btVector3 half = static_cast<const btCylinderShape&>(shape).getHalfExtentsWithMargin();
+      entry = enter_cylinder(p, d, half.x(), half.z());
+      break;
+    }
+    case COMPOUND_SHAPE_PROXYTYPE: {
+      const auto& compound = static_cast<const btCompoundShape&>(shape);
+      entry.reset();
+      for (int i = 0; i < compound.getNumChildShapes(); ++i) {
+        std::optional<Entry> part;
+        Eigen::Vector3d normal;
+        int unused = -1;
+        if (!enter_shape(*compound.getChildShape(i), X_WorldShape * compound.getChildTransform(i),
+                         from, to, part, normal, unused)) {
+          return false;
+        }
+        if (part && (!entry || part->t < entry->t)) {
+          entry = part;
+          entry->normal_Shape = normal;  // already in the world frame
+          child = i;
+        }
+      }
+      if (entry) normal_World = entry->normal_Shape;
+      return true;
+    }
+    default:
+      return false;
+  }
+  if (entry) normal_World = R_WorldShape * entry->normal_Shape;
+  return true;
+}
+
 // The closest hit along a ray, skipping a given set of objects and any object the ray starts
 // inside (Bullet's convex cast is unreliable there: it reports such a body or not depending on
-// where inside it the ray starts), remembering which child shape of a compound (a gripper
-// part) it hit.
+// where inside it the ray starts). The scene's shapes are entered exactly (enter_shape) and kept
+// here; Bullet's own test runs only for shapes enter_shape does not know.
 struct ClosestHitIgnoring : btCollisionWorld::ClosestRayResultCallback {
   ClosestHitIgnoring(const btVector3& from, const btVector3& to,
-                     const std::vector<const btCollisionObject*>& ignored)
-      : ClosestRayResultCallback(from, to), ignore(ignored) {
-    // Bullet's default sub-simplex cast stops millimetres short of a box's face; GJK does not.
+                     const std::vector<const btCollisionObject*>& ignored,
+                     const Eigen::Vector3d& from_World, const Eigen::Vector3d& to_World)
+      : ClosestRayResultCallback(from, to), ignore(ignored), from_(from_World), to_(to_World) {
     m_flags |= btTriangleRaycastCallback::kF_UseGjkConvexCastRaytest;
   }
 
@@ -71,7 +205,21 @@ struct ClosestHitIgnoring : btCollisionWorld::ClosestRayResultCallback {
     if (contains(*object->getCollisionShape(), object->getWorldTransform(), m_rayFromWorld)) {
       return false;
     }
-    return ClosestRayResultCallback::needsCollision(proxy);
+    if (!ClosestRayResultCallback::needsCollision(proxy)) return false;
+    std::optional<Entry> entry;
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    int part = -1;
+    if (!enter_shape(*object->getCollisionShape(), object->getWorldTransform(), from_, to_, entry,
+                     normal, part)) {
+      return true;
+    }
+    if (entry && entry->t < exact_t) {
+      exact_t = entry->t;
+      exact_normal = normal;
+      exact_object = object;
+      exact_child = part;
+    }
+    return false;
   }
 
   btScalar addSingleResult(btCollisionWorld::LocalRayResult& result, bool normal_in_world) override {
@@ -80,7 +228,13 @@ struct ClosestHitIgnoring : btCollisionWorld::ClosestRayResultCallback {
   }
 
   const std::vector<const btCollisionObject*>& ignore;
+  Eigen::Vector3d from_, to_;
   int child = -1;
+  // The exact hit (needsCollision is const in Bullet's interface, hence mutable).
+  mutable double exact_t = std::numeric_limits<double>::infinity();
+  mutable Eigen::Vector3d exact_normal = Eigen::Vector3d::Zero();
+  mutable const btCollisionObject* exact_object = nullptr;
+  mutable int exact_child = -1;
 };
 
 RayHit cast(const btDiscreteDynamicsWorld& world, const Eigen::Vector3d& p_WorldFrom,
@@ -88,17 +242,29 @@ RayHit cast(const btDiscreteDynamicsWorld& world, const Eigen::Vector3d& p_World
             const std::vector<const btCollisionObject*>& ignore) {
   const btVector3 from = to_bullet(p_WorldFrom);
   const btVector3 to = to_bullet(p_WorldTo);
-  ClosestHitIgnoring callback(from, to, ignore);
+  ClosestHitIgnoring callback(from, to, ignore, p_WorldFrom, p_WorldTo);
   world.rayTest(from, to, callback);
+  const double length = (p_WorldTo - p_WorldFrom).norm();
   RayHit hit;
-  const Body* body = callback.hasHit() ? part_of(callback.m_collisionObject, callback.child)
-                                       : nullptr;
+  const bool bullet = callback.hasHit() && callback.m_closestHitFraction < callback.exact_t;
+  if (bullet) {
+    const Body* body = part_of(callback.m_collisionObject, callback.child);
+    if (!body) return hit;
+    hit.hit = true;
+    hit.id = body->id;
+    hit.p_World = from_bullet(callback.m_hitPointWorld);
+    hit.normal = from_bullet(callback.m_hitNormalWorld).normalized();
+    hit.distance = callback.m_closestHitFraction * length;
+    return hit;
+  }
+  if (!callback.exact_object) return hit;
+  const Body* body = part_of(callback.exact_object, callback.exact_child);
   if (!body) return hit;
   hit.hit = true;
   hit.id = body->id;
-  hit.p_World = from_bullet(callback.m_hitPointWorld);
-  hit.normal = from_bullet(callback.m_hitNormalWorld).normalized();
-  hit.distance = callback.m_closestHitFraction * (p_WorldTo - p_WorldFrom).norm();
+  hit.p_World = p_WorldFrom + callback.exact_t * (p_WorldTo - p_WorldFrom);
+  hit.normal = callback.exact_normal;
+  hit.distance = callback.exact_t * length;
   return hit;
 }
 

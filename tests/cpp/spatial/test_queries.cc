@@ -86,6 +86,59 @@ TEST_F(QueryTest, RayDoesNotHitTheBodyItStartsIn) {
             "link");
 }
 
+TEST_F(QueryTest, RaysEnterBoxesAndCylindersExactlyEvenAtGrazingAngles) {
+  // A thin finger-like box and a link-like cylinder, met at angles from 1 to 72 degrees off
+  // their faces: the hit is on the face (Bullet's convex cast alone stops millimetres short
+  // or misses the thin box altogether when the ray grazes it). Poses are single precision, so
+  // "on the face" is to 10 micrometres along a grazing ray.
+  RobotBodySpec finger;
+  finger.size = Eigen::Vector3d(0.02, 0.01, 0.11);
+  scene.add_robot_body("finger", at(0.6, 0, 0.3), finger);
+  RobotBodySpec link;
+  link.shape = Shape::kCylinder;
+  link.size = Eigen::Vector3d(0.12, 0.12, 0.3);
+  scene.add_robot_body("link", at(-0.6, 0, 0.3), link);
+  scene.step(1);
+  for (const double slope : {0.02, 0.05, 0.2, 1.0, 3.0}) {
+    // Towards the finger's +x face, reaching it 2 cm above its centre.
+    const Eigen::Vector3d face(0.61, 0, 0.32);
+    const Eigen::Vector3d direction = Eigen::Vector3d(-slope, 0, -1).normalized();
+    const RayHit hit = scene.ray_cast(face - 0.3 * direction, face + 0.003 * direction);
+    ASSERT_TRUE(hit.hit) << "slope " << slope;
+    EXPECT_EQ(hit.id, "finger");
+    EXPECT_NEAR((hit.p_World - face).norm(), 0, 1e-5) << "slope " << slope;
+    EXPECT_NEAR(hit.distance, 0.3, 1e-5);
+    EXPECT_NEAR(hit.normal.x(), 1, 1e-9);
+    // The cylinder's side, 5 cm above its centre.
+    const Eigen::Vector3d side(-0.54, 0, 0.35);
+    const RayHit round = scene.ray_cast(side - 0.3 * direction, side + 0.003 * direction);
+    ASSERT_TRUE(round.hit) << "slope " << slope;
+    EXPECT_EQ(round.id, "link");
+    EXPECT_NEAR((round.p_World - side).norm(), 0, 1e-5) << "slope " << slope;
+    EXPECT_NEAR(round.normal.x(), 1, 1e-9);
+  }
+  // Down the cylinder's axis: its top cap.
+  const RayHit cap = scene.ray_cast(Eigen::Vector3d(-0.6, 0.01, 1), Eigen::Vector3d(-0.6, 0.01, 0));
+  EXPECT_EQ(cap.id, "link");
+  EXPECT_NEAR(cap.p_World.z(), 0.45, 1e-6);
+  EXPECT_NEAR(cap.normal.z(), 1, 1e-9);
+}
+
+TEST_F(QueryTest, EveryPointOfATopFaceIsVisibleFromAbove) {
+  // Surface points at any distance and angle: never hidden by their own body.
+  for (const double height : {0.2, 0.5, 1.0}) {
+    for (const double x : {-0.1, 0.0, 0.15, 0.3}) {
+      const Visibility v = scene.visibility(
+          looking_down(x, 0.05, height), hand_camera(),
+          points({Eigen::Vector3d(0.012, -0.017, 2 * kBlock), Eigen::Vector3d(0.2, 0.02, kBlock)}));
+      for (int i = 0; i < 2; ++i) {
+        if (v.status[i] == ViewStatus::kOutside) continue;
+        EXPECT_EQ(v.status[i], ViewStatus::kVisible) << height << " " << x << " " << i;
+      }
+    }
+  }
+}
+
 TEST_F(QueryTest, RayThatMeetsNothingSaysSo) {
   const RayHit miss = scene.ray_cast(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, 0.5));
   EXPECT_FALSE(miss.hit);
