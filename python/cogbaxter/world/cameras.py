@@ -13,6 +13,7 @@ node keeps in its belief never changes under it.
 from __future__ import annotations
 
 import collections
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,6 +52,22 @@ class CameraSettings:
     color: bool = False
 
 
+_renderers = threading.local()
+
+
+def shared_renderer(mode: tuple[int, int], color: bool) -> Renderer:
+    """This thread's renderer for a camera mode: building one precomputes the lens' pixel
+    maps (a sizeable fraction of a second), so every camera of a thread shares it. Renderers
+    are not thread-safe; each thread gets its own."""
+    cache: dict[tuple[int, int, bool], Renderer] = _renderers.__dict__.setdefault("cache", {})
+    key = (mode[0], mode[1], color)
+    renderer = cache.get(key)
+    if renderer is None:
+        renderer = Renderer(CameraModel.baxter_hand(*mode), color=color)
+        cache[key] = renderer
+    return renderer
+
+
 @dataclass(frozen=True)
 class Capture:
     """Ground truth of one exposure: what the renderer was given (for tests and video)."""
@@ -75,8 +92,7 @@ class HandCamera:
     def __init__(self, arm: str, settings: CameraSettings, seed: int) -> None:
         self.arm = arm
         self.settings = settings
-        self.model: CameraModel = CameraModel.baxter_hand(*settings.mode)
-        self.renderer = Renderer(self.model, color=settings.color)
+        self.model: CameraModel = shared_renderer(settings.mode, settings.color).camera
         self._seed = seed & 0xFFFFFFFF
         self._jitter = np.random.default_rng([seed, 1])
         self._lighting: dict[float, Lighting] = {}
@@ -108,10 +124,12 @@ class HandCamera:
         """Exposes a frame at ``time`` of ``boxes`` (the arrays of ``snapshot``, not copied)
         from ``X_BaseCamera``; ``dimming`` multiplies the nominal brightness."""
         brightness = self.settings.brightness * dimming
-        image = np.empty(self.renderer.shape, np.uint8)
+        # Looked up per call: the world may be stepped from another thread than built it.
+        renderer = shared_renderer(self.settings.mode, self.settings.color)
+        image = np.empty(renderer.shape, np.uint8)
         # Seeds differ per camera and per frame, so no two frames share their noise.
         seed = (self._seed << 32) | (self.sequence & 0xFFFFFFFF)
-        self.renderer.render(X_BaseCamera, boxes, self._lighting_for(brightness), seed, image)
+        renderer.render(X_BaseCamera, boxes, self._lighting_for(brightness), seed, image)
         image.setflags(write=False)
         frame = CameraFrame(self.arm, self.sequence, time, image, self.model)
         delay = self.settings.latency

@@ -139,6 +139,10 @@ class BaxterWorld:
         self.cameras = {
             arm: HandCamera(arm, sc.camera, seed=sc.seed * 2 + k) for k, arm in enumerate(ARMS)
         }
+        # Two substeps before the clock starts (Bullet reports a resting contact from the
+        # second), so that the contact queries (what rests on what, the grippers' state)
+        # describe the initial scene.
+        self.scene.step(2)
         self.human = Human(sc.human, sc.tables, sc.blocks, self.arms, FLOOR)
         self._noise = np.random.default_rng([sc.seed, 5])
         self._effort = {arm: np.zeros(3) for arm in self.arms}

@@ -9,6 +9,7 @@ human's event log.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -119,10 +120,16 @@ class GroundTruth:
         model = self._world.camera_model(arm)
         return CameraIntrinsics(model.fx, model.fy, model.cx, model.cy, model.width, model.height)
 
-    def visibility(self, arm: str, p_Base: NDArray[np.float64]) -> Visibility:
-        """Whether the arm's camera, at its true pose now, sees each point (N, 3)."""
+    def visibility_of(
+        self, p_Base: NDArray[np.float64], arm: str, ignore: Sequence[str] = ()
+    ) -> Visibility:
+        """Whether the arm's camera, at its true pose now, sees each point (N, 3), bodies in
+        ``ignore`` not counting (the scene's pinhole visibility query, no lens distortion)."""
         return self._world.scene.visibility(
-            self.X_BaseCamera(arm), self.intrinsics(arm), np.ascontiguousarray(p_Base)
+            self.X_BaseCamera(arm),
+            self.intrinsics(arm),
+            np.ascontiguousarray(p_Base, dtype=np.float64),
+            ignore=list(ignore),
         )
 
     def view(

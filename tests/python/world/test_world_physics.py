@@ -1,0 +1,201 @@
+"""The simulated world's physics and arms: towers, drops, grasps, effort, velocity limits and
+the calibration error that makes dead reckoning miss."""
+
+import math
+
+import numpy as np
+import pytest
+from world_helpers import EDGE, TABLE_TOP, drive, hold, ik_top_down, make_world
+
+from cogbaxter.kinematics import baxter_chain
+from cogbaxter.spatial import GripperState
+from cogbaxter.world import layout
+from cogbaxter.world.calibration import dead_reckoning_miss, grasp_configurations
+from cogbaxter.world.records import GripperCommand, JointTargets
+from cogbaxter.world.scenario import ArmSettings, CalibrationSettings, Stack
+
+GRASP_Z = TABLE_TOP + 0.012  # fingertips 12 mm above the table: a block's lower half
+
+
+def test_towers_stay_up_and_blocks_rest_where_they_were_put():
+    world = make_world(
+        Stack("right_table", "LAB", position=(0.40, -0.70), yaw=0.2),
+        Stack("left_table", "COTXY", position=(0.42, 0.74), yaw=0.0),
+        Stack("shared_table", "DE", position=(0.58, 0.05), yaw=0.7),
+    )
+    start = world.truth.block_positions()
+    assert world.truth.piles() == {
+        "right_table": ["LAB"],
+        "left_table": ["COTXY"],
+        "shared_table": ["DE"],
+    }
+    hold(world, 20.0)
+    for letter, p in world.truth.block_positions().items():
+        assert np.linalg.norm(p - start[letter]) < 0.01, letter
+    assert world.truth.piles()["left_table"] == ["COTXY"]
+    assert not any(world.truth.scene.is_awake(b) for b in world.truth.blocks())
+
+
+def grasp(world, arm, p_block, offset=(0.0, 0.0)):
+    """Dead-reckons the gripper down around a block (shifted by ``offset``) and closes."""
+    x, y = p_block[0] + offset[0], p_block[1] + offset[1]
+    drive(world, {arm: ik_top_down(world, arm, (x, y, GRASP_Z + 0.1))}, settle=0.2)
+    drive(world, {arm: ik_top_down(world, arm, (x, y, GRASP_Z))}, settle=0.3)
+    target = world.truth.target(arm)
+    hold(world, 0.6, [JointTargets.of(arm, target), GripperCommand(arm, True)])
+
+
+def lift(world, arm, height=0.15):
+    p = world.simulated_arm(arm).X_BaseGripper()[:3, 3]
+    q = ik_top_down(world, arm, (p[0], p[1], p[2] + height))
+    drive(world, {arm: q}, {arm: True}, settle=0.3)
+
+
+def test_grasp_succeeds_when_aligned_and_fails_2_cm_off_along_the_closing_axis():
+    world = make_world(Stack("left_table", "A", position=(0.40, 0.70), yaw=0.0))
+    p = world.truth.block_pose("A")[:3, 3]
+    grasp(world, "left", p)
+    assert world.reading("left").gripper is GripperState.HOLDING
+    assert world.truth.gripper("left").held == "A"
+    lift(world, "left")
+    assert world.truth.block_pose("A")[2, 3] > p[2] + 0.12
+    assert world.reading("left").gripper is GripperState.HOLDING
+
+    # At yaw pi the fingers close along the base's y axis.
+    world = make_world(Stack("left_table", "A", position=(0.40, 0.70), yaw=0.0))
+    grasp(world, "left", p, offset=(0.0, 0.02))
+    assert world.reading("left").gripper is GripperState.CLOSED_EMPTY
+    assert world.truth.gripper("left").held is None
+    lift(world, "left")
+    assert world.truth.block_pose("A")[2, 3] < p[2] + 0.005
+
+
+def test_a_dropped_block_lands_and_settles_on_the_table():
+    world = make_world(Stack("left_table", "A", position=(0.40, 0.70), yaw=0.0))
+    p = world.truth.block_pose("A")[:3, 3]
+    grasp(world, "left", p)
+    lift(world, "left", height=0.12)
+    assert world.truth.block_pose("A")[2, 3] > p[2] + 0.1
+    held = world.truth.target("left")
+    hold(world, 0.3, [JointTargets.of("left", held), GripperCommand("left", False)])
+    assert world.truth.gripper("left").held is None
+    assert world.reading("left").gripper in (GripperState.MOVING, GripperState.OPEN)
+    hold(world, 4.0, [JointTargets.of("left", held)])
+    X = world.truth.block_pose("A")
+    assert X[2, 3] == pytest.approx(TABLE_TOP + EDGE / 2, abs=0.003)
+    assert abs(X[2, 2]) > math.cos(math.radians(3))  # a face flat on the table
+    assert np.linalg.norm(X[:2, 3] - p[:2]) < 0.02
+    assert world.truth.supports()["A"] == "left_table"
+    assert not world.truth.scene.is_awake("A")
+
+
+def test_effort_is_near_zero_in_free_air_and_rises_on_contact():
+    world = make_world(Stack("left_table", "A", position=(0.40, 0.70), yaw=0.0))
+    free = [np.linalg.norm(world.reading("left").effort)]
+    for _ in range(20):
+        world.step()
+        free.append(np.linalg.norm(world.reading("left").effort))
+    assert max(free) < 1.0  # noise of 0.2 N per component
+    p = world.truth.block_pose("A")[:3, 3]
+    grasp(world, "left", p)
+    lift(world, "left", height=0.1)
+    carrying = []
+    for _ in range(10):
+        world.step([JointTargets.of("left", world.truth.target("left"))])
+        carrying.append(np.linalg.norm(world.reading("left").effort))
+    assert max(carrying) < 1.5
+    # Lower the held block in 5 mm steps: the table pushes back once the block meets it.
+    pushes = []
+    for k in range(8):
+        z = GRASP_Z + 0.025 - 0.005 * k
+        drive(world, {"left": ik_top_down(world, "left", (p[0], p[1], z))}, {"left": True})
+        pushes.append(world.reading("left").effort[2])
+    assert pushes[0] < 1.0  # 2.5 cm above the table
+    assert pushes[-1] > 10.0  # commanded 1 cm into it: the mount's spring pushes back
+    assert all(b > a - 1.0 for a, b in zip(pushes, pushes[1:], strict=False))
+
+
+@pytest.mark.parametrize("speed_ratio", [1.0, 0.5])
+def test_arm_motion_respects_the_velocity_limits(speed_ratio):
+    world = make_world(arms=ArmSettings(speed_ratio=speed_ratio))
+    chain = baxter_chain("left")
+    limit = chain.velocity_limits * speed_ratio * world.cycle_period
+    start = world.truth.joints("left")
+    target = np.clip(
+        start + np.array([0.6, 0.4, -0.5, -0.6, 1.0, -0.5, 2.0]), chain.lower, chain.upper
+    )
+    steps = []
+    previous = start
+    for _ in range(60):
+        world.step([JointTargets.of("left", target - world.truth.offsets("left"))])
+        q = world.truth.joints("left")
+        steps.append(np.abs(q - previous))
+        previous = q
+    steps = np.array(steps)
+    assert np.all(steps <= limit * (1 + 1e-9))
+    np.testing.assert_allclose(world.truth.joints("left"), target, atol=1e-12)
+    # Every joint moves at once, the slowest as fast as it may: the move takes as long as
+    # the slowest joint needs, to the cycle.
+    needed = np.max(np.abs(target - start) / (chain.velocity_limits * speed_ratio))
+    moving = int(np.sum(steps.max(axis=1) > 0))
+    assert moving == math.ceil(needed / world.cycle_period - 1e-9)
+    assert np.any(np.isclose(steps[0], limit))
+    # The other arm, given nothing, held still.
+    np.testing.assert_array_equal(
+        world.truth.joints("right"),
+        world.truth.encoder_joints("right") + world.truth.offsets("right"),
+    )
+
+
+def test_targets_outside_the_limits_are_clamped_and_an_arm_without_targets_holds():
+    world = make_world()
+    chain = baxter_chain("right")
+    beyond = chain.upper + 1.0
+    for _ in range(3):
+        world.step([JointTargets.of("right", beyond)])
+    np.testing.assert_array_equal(world.truth.target("right"), chain.upper)
+    moving = world.truth.encoder_joints("right")
+    world.step()  # no targets: hold where it is
+    np.testing.assert_array_equal(world.truth.target("right"), moving)
+    world.step()
+    np.testing.assert_array_equal(world.truth.encoder_joints("right"), moving)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_dead_reckoning_misses_the_table_positions_by_1_to_2_cm(seed):
+    """Measured in the physics: the fingertips (the scene's gripper, spring mount included)
+    against the position the arm's own model was asked for."""
+    world = make_world(calibration=CalibrationSettings(miss=(0.01, 0.02), seed=seed))
+    rng = np.random.default_rng(seed)
+    misses = []
+    for _ in range(4):
+        targets, asked = {}, {}
+        for arm in world.arms:
+            table = rng.choice(layout.reachable_tables(arm))
+            x, y = table.grid(0.05, EDGE / 2)[rng.integers(len(table.grid(0.05, EDGE / 2)))]
+            asked[arm] = (x, y, GRASP_Z + EDGE)
+            targets[arm] = ik_top_down(world, arm, asked[arm])
+        drive(world, targets, settle=0.5)
+        for arm in world.arms:
+            true = world.truth.X_BaseGripper(arm)[:3, 3]
+            misses.append(np.linalg.norm(true[:2] - np.array(asked[arm][:2])))
+    assert 0.0095 <= min(misses) and max(misses) <= 0.0205, misses
+    # The calibration model's prediction over the whole table grid agrees.
+    for arm in world.arms:
+        home = world.scenario.homes[arm]
+        q = grasp_configurations(arm, layout.reachable_tables(arm), home)
+        predicted = dead_reckoning_miss(arm, q, world.truth.offsets(arm))
+        assert 0.01 <= predicted.min() and predicted.max() <= 0.02
+
+
+def test_perfect_calibration_puts_the_fingertips_where_the_model_says():
+    world = make_world()
+    targets = {
+        arm: ik_top_down(world, arm, (0.58, 0.1 if arm == "left" else -0.1, -0.1))
+        for arm in world.arms
+    }
+    drive(world, targets, settle=0.5)
+    for arm in world.arms:
+        true = world.truth.X_BaseGripper(arm)[:3, 3]
+        model = world.simulated_arm(arm).X_BaseGripper()[:3, 3]
+        assert np.linalg.norm(true - model) < 1e-3
