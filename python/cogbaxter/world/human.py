@@ -4,8 +4,8 @@ The human acts between physics steps, at the times a script gives and at seeded 
 times (a Poisson process per kind of event). What it does:
 
 ==========  =====================================================================================
-``put``     help: put a block on a table or on a stack (with goal towers, the next block a
-            tower needs, on the tower)
+``put``     help: put a block on a table or on a stack (with goal towers, only ever the next
+            block a tower needs, on the tower)
 ``take``    hinder: take the top block off a tower and put it down on a table
 ``move``    hinder: move a block elsewhere (a free spot on a table, or onto another stack)
 ``remove``  take a block away from the scene
@@ -31,9 +31,15 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from cogbaxter.spatial import BodyKind, Scene
+from cogbaxter.spatial import BodyKind, BoxScene, GripperSpec, Scene
 from cogbaxter.world.layout import Table
-from cogbaxter.world.placement import DROP_GAP, space_is_free, table_spots, yaw_pose
+from cogbaxter.world.placement import (
+    DROP_GAP,
+    gripper_envelope,
+    space_is_free,
+    table_spots,
+    yaw_pose,
+)
 
 
 class EventKind(enum.StrEnum):
@@ -165,6 +171,12 @@ class _Hand:
         return self.start + span / 4, self.start + 3 * span / 4, self.end
 
 
+@dataclass(frozen=True)
+class _Obstacles:
+    boxes: BoxScene
+    grippers: tuple[NDArray[np.float64], NDArray[np.float64]]
+
+
 class _SkipError(Exception):
     """An event that cannot apply now; its message says why."""
 
@@ -176,8 +188,10 @@ class Human:
         settings: script, rates, seed, tables, goals.
         tables: the world's tables by name.
         block: how new blocks are made.
-        arms: the arms whose cameras a hand may pass in front of.
+        arms: the arms whose cameras a hand may pass in front of (and whose grippers, open
+            fingers included, no block is put into).
         floor: the floor's id (blocks fallen there may be picked up, never put there).
+        gripper: the grippers' specification.
     """
 
     def __init__(
@@ -186,9 +200,12 @@ class Human:
         tables: Mapping[str, Table],
         block: BlockStyle,
         arms: Sequence[str],
+        *,
         floor: str,
+        gripper: GripperSpec,
     ) -> None:
         self.settings = settings
+        self.gripper = gripper
         self.tables = dict(tables)
         self.block = block
         self.arms = tuple(arms)
@@ -345,6 +362,25 @@ class Human:
 
     # -- putting blocks down ---------------------------------------------------------------
 
+    def _obstacles(self, scene: Scene) -> _Obstacles:
+        """Every body, and the space between each gripper's fingers (a block put there would
+        be in the gripper's grasp)."""
+        envelopes = [
+            gripper_envelope(scene.gripper(arm).X_WorldGripper, self.gripper) for arm in self.arms
+        ]
+        extra = (np.array([e[0] for e in envelopes]), np.array([e[1] for e in envelopes]))
+        return _Obstacles(scene.snapshot(), extra)
+
+    def _is_free(self, obstacles: _Obstacles, X: NDArray[np.float64], ignore: list[str]) -> bool:
+        return space_is_free(
+            X,
+            self.block.edge,
+            obstacles.boxes,
+            ignore,
+            self.settings.placement_clearance,
+            extra=obstacles.grippers,
+        )
+
     def _free_spot(
         self,
         scene: Scene,
@@ -358,7 +394,7 @@ class Human:
         t = self.tables[table]
         edge = self.block.edge
         z = t.top_centre[2] + edge / 2 + DROP_GAP
-        boxes = scene.snapshot()
+        obstacles = self._obstacles(scene)
         spots = (
             np.array([position])
             if position is not None
@@ -368,7 +404,7 @@ class Human:
             angle = float(self.random.uniform(0, math.pi / 2)) if yaw is None else yaw
             X = yaw_pose(float(x), float(y), z, angle)
             ignore = [table] if moving is None else [table, moving]
-            if space_is_free(X, edge, boxes, ignore, self.settings.placement_clearance):
+            if self._is_free(obstacles, X, ignore):
                 return X
         where = "there" if position is not None else f"on {table}"
         raise _SkipError(f"no free space {where}")
@@ -403,9 +439,8 @@ class Human:
             float(X_target[2, 3] + edge + DROP_GAP),
             yaw,
         )
-        boxes = scene.snapshot()
         ignore = [target] if moving is None else [target, moving]
-        if not space_is_free(X, edge, boxes, ignore, self.settings.placement_clearance):
+        if not self._is_free(self._obstacles(scene), X, ignore):
             raise _SkipError(f"no free space on {target}")
         return X
 
@@ -446,9 +481,11 @@ class Human:
 
     def _put(self, scene: Scene, event: HumanEvent) -> tuple[str, str | None, str | None]:
         if event.block is None and event.onto is None and self.settings.goals:
+            # With towers to help with, a put only ever helps.
             helpful = self._helpful(scene)
-            if helpful is not None:
-                event = HumanEvent(event.time, event.kind, helpful[0], helpful[1])
+            if helpful is None:
+                raise _SkipError("no tower needs a block that is free to move")
+            event = HumanEvent(event.time, event.kind, helpful[0], helpful[1])
         block = self._pick(scene, event, self._candidates(scene), "block to put")
         stacks = self._clear_tops(scene, block)
         X, onto = self._destination(scene, event, block, stacks or list(self.settings.tables))

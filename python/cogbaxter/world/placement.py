@@ -15,7 +15,7 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import NDArray
 
-from cogbaxter.spatial import BoxScene
+from cogbaxter.spatial import BoxScene, GripperSpec
 from cogbaxter.world.layout import Table
 
 DROP_GAP = 0.001
@@ -72,15 +72,35 @@ def space_is_free(
     boxes: BoxScene,
     ignore: Iterable[str],
     clearance: float,
+    *,
+    extra: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
 ) -> bool:
     """Whether a cube of ``edge`` at ``X_WorldBlock``, grown by ``clearance`` on every side,
-    overlaps none of the scene snapshot's boxes other than those named in ``ignore``."""
+    overlaps none of the scene snapshot's boxes other than those named in ``ignore``, nor
+    any of the ``extra`` boxes (poses (M,4,4), sizes (M,3))."""
     ignored = set(ignore)
     keep = np.array([i not in ignored for i in boxes.ids], dtype=bool)
-    if not keep.any():
+    pose, size = boxes.pose[keep], boxes.size[keep]
+    if extra is not None:
+        pose, size = np.concatenate([pose, extra[0]]), np.concatenate([size, extra[1]])
+    if len(pose) == 0:
         return True
     grown = np.full(3, edge + 2 * clearance)
-    return not bool(box_overlaps(X_WorldBlock, grown, boxes.pose[keep], boxes.size[keep]).any())
+    return not bool(box_overlaps(X_WorldBlock, grown, pose, size).any())
+
+
+def gripper_envelope(
+    X_WorldGripper: NDArray[np.float64], spec: GripperSpec
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The box a gripper fills, fingers and the space between them included: from its
+    fingertips (the tip frame's origin; z points out of the fingers) to the palm's back.
+    Returns its pose and size."""
+    finger, palm = spec.finger_size, spec.palm_size
+    height = finger[2] + palm[2]
+    X = X_WorldGripper.copy()
+    X[:3, 3] -= X[:3, 2] * (height / 2)
+    size = np.array([max(finger[0], palm[0]), palm[1], height])
+    return X, size
 
 
 def table_spots(
@@ -92,4 +112,11 @@ def table_spots(
     return spots[rng.permutation(len(spots))]
 
 
-__all__ = ["DROP_GAP", "box_overlaps", "space_is_free", "table_spots", "yaw_pose"]
+__all__ = [
+    "DROP_GAP",
+    "box_overlaps",
+    "gripper_envelope",
+    "space_is_free",
+    "table_spots",
+    "yaw_pose",
+]

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
@@ -142,8 +142,8 @@ class CameraFrame:
     arm: str
     sequence: int
     capture_time: float
-    image: NDArray[np.uint8]
-    camera: CameraModel
+    image: NDArray[np.uint8] = field(repr=False)
+    camera: CameraModel = field(repr=False)
 
 
 __all__ = [

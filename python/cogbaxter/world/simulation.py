@@ -143,7 +143,9 @@ class BaxterWorld:
         # second), so that the contact queries (what rests on what, the grippers' state)
         # describe the initial scene.
         self.scene.step(2)
-        self.human = Human(sc.human, sc.tables, sc.blocks, self.arms, FLOOR)
+        self.human = Human(
+            sc.human, sc.tables, sc.blocks, self.arms, floor=FLOOR, gripper=WORLD_GRIPPER
+        )
         self._noise = np.random.default_rng([sc.seed, 5])
         self._effort = {arm: np.zeros(3) for arm in self.arms}
         self._next_capture = 0

@@ -42,7 +42,7 @@ def sample_points(world):
 def box_at(box_of_pixel, uv, radius=2):
     """The box every pixel within ``radius`` of ``uv`` shows, or None at a silhouette edge
     (anti-aliasing and rounding make edges ambiguous by a pixel)."""
-    u, v = int(round(uv[0])), int(round(uv[1]))
+    u, v = round(uv[0]), round(uv[1])
     patch = box_of_pixel[v - radius : v + radius + 1, u - radius : u + radius + 1]
     values = set(patch.ravel().tolist())
     return values.pop() if len(values) == 1 else None
@@ -73,8 +73,8 @@ def test_the_scenes_visibility_queries_match_the_rendered_frames():
         X_CameraBase = np.linalg.inv(capture.X_BaseCamera)
         p_Camera = points @ X_CameraBase[:3, :3].T + X_CameraBase[:3, 3]
         pixels = model.project(p_Camera)
-        for k, s in enumerate(status):
-            s = ViewStatus(s)
+        for k, code in enumerate(status):
+            s = ViewStatus(code)
             uv = pixels[k]
             inside = (
                 bool(np.all(np.isfinite(uv)))

@@ -1,6 +1,7 @@
 """The simulated world's physics and arms: towers, drops, grasps, effort, velocity limits and
 the calibration error that makes dead reckoning miss."""
 
+import itertools
 import math
 
 import numpy as np
@@ -112,7 +113,7 @@ def test_effort_is_near_zero_in_free_air_and_rises_on_contact():
         pushes.append(world.reading("left").effort[2])
     assert pushes[0] < 1.0  # 2.5 cm above the table
     assert pushes[-1] > 10.0  # commanded 1 cm into it: the mount's spring pushes back
-    assert all(b > a - 1.0 for a, b in zip(pushes, pushes[1:], strict=False))
+    assert all(b > a - 1.0 for a, b in itertools.pairwise(pushes))
 
 
 @pytest.mark.parametrize("speed_ratio", [1.0, 0.5])
@@ -179,13 +180,13 @@ def test_dead_reckoning_misses_the_table_positions_by_1_to_2_cm(seed):
         for arm in world.arms:
             true = world.truth.X_BaseGripper(arm)[:3, 3]
             misses.append(np.linalg.norm(true[:2] - np.array(asked[arm][:2])))
-    assert 0.0095 <= min(misses) and max(misses) <= 0.0205, misses
+    assert min(misses) >= 0.0095 and max(misses) <= 0.0205, misses
     # The calibration model's prediction over the whole table grid agrees.
     for arm in world.arms:
         home = world.scenario.homes[arm]
         q = grasp_configurations(arm, layout.reachable_tables(arm), home)
         predicted = dead_reckoning_miss(arm, q, world.truth.offsets(arm))
-        assert 0.01 <= predicted.min() and predicted.max() <= 0.02
+        assert predicted.min() >= 0.01 and predicted.max() <= 0.02
 
 
 def test_perfect_calibration_puts_the_fingertips_where_the_model_says():
