@@ -30,8 +30,11 @@ nrev([H,..T], R) <= nrev(T, RT) & app(RT, [H], R)
 """
 
 INFERENCES = 496
-REFERENCE = (("Qu-Prolog 10.10 compiled", 19.4), ("Qu-Prolog consulted (as TeleoR loads)", 7.0),
-             ("SWI-Prolog 9.0.4", 22.0))
+REFERENCE = (
+    ("Qu-Prolog 10.10 compiled", 19.4),
+    ("Qu-Prolog consulted (as TeleoR loads)", 7.0),
+    ("SWI-Prolog 9.0.4", 22.0),
+)
 
 
 def python_app(first: object, second: object) -> object:
@@ -89,11 +92,15 @@ def main() -> None:
     median = statistics.median(lips)
     ratio = statistics.median(e / b for e, b in zip(engine_times, baseline_times, strict=True))
     print(f"naive reverse of 30 ({INFERENCES} inferences), {samples} samples x {repeats} runs")
-    print(f"  TR engine: median {median / 1e6:.2f} M LIPS "
-          f"(spread {lips[0] / 1e6:.2f} - {lips[-1] / 1e6:.2f} M), "
-          f"{statistics.median(engine_times) * 1e6:.0f} us per nrev30")
-    print(f"  plain-Python nrev (baseline): {statistics.median(baseline_times) * 1e6:.0f} us; "
-          f"engine / baseline = {ratio:.2f}x")
+    print(
+        f"  TR engine: median {median / 1e6:.2f} M LIPS "
+        f"(spread {lips[0] / 1e6:.2f} - {lips[-1] / 1e6:.2f} M), "
+        f"{statistics.median(engine_times) * 1e6:.0f} us per nrev30"
+    )
+    print(
+        f"  plain-Python nrev (baseline): {statistics.median(baseline_times) * 1e6:.0f} us; "
+        f"engine / baseline = {ratio:.2f}x"
+    )
     print("  target >= 1 M LIPS: " + ("met" if median >= 1e6 else "NOT met"))
     for name, figure in REFERENCE:
         print(f"  reference (measured on this kind of machine): {name} {figure} M LIPS")

@@ -80,8 +80,9 @@ def mid_run(program: object, seed: int, cycles: int) -> tuple[Agent, SymbolicWor
     return agent, world
 
 
-def measure(program: object, agent: Agent, world: SymbolicWorld, incremental: bool,
-            repeats: int) -> list[float]:
+def measure(
+    program: object, agent: Agent, world: SymbolicWorld, incremental: bool, repeats: int
+) -> list[float]:
     facts = [fact_to_term(f) for f in world.percepts() if f[0] != "over_home"]
     agent.set_percepts(facts)
     agent.react(world.time)
@@ -124,9 +125,11 @@ def reference_scene(incremental: bool, repeats: int) -> list[float]:
 def summary(times: list[float]) -> str:
     ordered = sorted(times)
     quartile = len(ordered) // 4
-    return (f"median {statistics.median(ordered) * 1e3:.3f} ms "
-            f"(25-75% {ordered[quartile] * 1e3:.3f} - {ordered[-quartile - 1] * 1e3:.3f} ms, "
-            f"max {ordered[-1] * 1e3:.3f} ms)")
+    return (
+        f"median {statistics.median(ordered) * 1e3:.3f} ms "
+        f"(25-75% {ordered[quartile] * 1e3:.3f} - {ordered[-quartile - 1] * 1e3:.3f} ms, "
+        f"max {ordered[-1] * 1e3:.3f} ms)"
+    )
 
 
 def main() -> None:
@@ -147,33 +150,43 @@ def main() -> None:
         start = time.perf_counter()
         python_decision(facts)
         baseline.append(time.perf_counter() - start)
-    print(f"three tasks, two arms, 16 blocks, t = {world.time:.2f} s into the run; "
-          f"{len(facts)} one-fact changes x {repeats}")
+    print(
+        f"three tasks, two arms, 16 blocks, t = {world.time:.2f} s into the run; "
+        f"{len(facts)} one-fact changes x {repeats}"
+    )
     for name, chain in chains.items():
         print(f"  {name}: {' > '.join(chain)}")
     full_median = statistics.median(full)
     print(f"  full re-evaluation:    {summary(full)}")
     print(f"  incremental (default): {summary(fast)}")
-    print(f"  hand-written Python next-block decision (baseline): {summary(baseline)}; "
-          f"full / baseline = {full_median / statistics.median(baseline):.1f}x, "
-          f"incremental / baseline = "
-          f"{statistics.median(fast) / statistics.median(baseline):.1f}x")
-    print(f"  target median <= {TARGET_MS} ms for a full re-evaluation: "
-          + ("met" if full_median * 1e3 <= TARGET_MS else "NOT met")
-          + f"; reference TeleoR: about {REFERENCE_MS} ms from percept update to action")
+    print(
+        f"  hand-written Python next-block decision (baseline): {summary(baseline)}; "
+        f"full / baseline = {full_median / statistics.median(baseline):.1f}x, "
+        f"incremental / baseline = "
+        f"{statistics.median(fast) / statistics.median(baseline):.1f}x"
+    )
+    print(
+        f"  target median <= {TARGET_MS} ms for a full re-evaluation: "
+        + ("met" if full_median * 1e3 <= TARGET_MS else "NOT met")
+        + f"; reference TeleoR: about {REFERENCE_MS} ms from percept update to action"
+    )
     if not ORACLE.exists():
         return
     count = 20 if args.quick else 400
     scene_full = reference_scene(incremental=False, repeats=count)
     scene_fast = reference_scene(incremental=True, repeats=count)
-    print(f"reference scene (two_arm_towers.sixteen, the oracle's program), {count} "
-          "alternations, full percept sets")
+    print(
+        f"reference scene (two_arm_towers.sixteen, the oracle's program), {count} "
+        "alternations, full percept sets"
+    )
     print(f"  full re-evaluation:    {summary(scene_full)}")
     print(f"  incremental (default): {summary(scene_fast)}")
-    print("  the reference TeleoR measured on this machine, percept message to first action "
-          f"message over Pedro: {REFERENCE_SCENE_MS['updates']} ms with 'updates', "
-          f"{REFERENCE_SCENE_MS['all']} ms with 'all'; full / reference 'updates' = "
-          f"{statistics.median(scene_full) * 1e3 / REFERENCE_SCENE_MS['updates']:.2f}")
+    print(
+        "  the reference TeleoR measured on this machine, percept message to first action "
+        f"message over Pedro: {REFERENCE_SCENE_MS['updates']} ms with 'updates', "
+        f"{REFERENCE_SCENE_MS['all']} ms with 'all'; full / reference 'updates' = "
+        f"{statistics.median(scene_full) * 1e3 / REFERENCE_SCENE_MS['updates']:.2f}"
+    )
 
 
 if __name__ == "__main__":

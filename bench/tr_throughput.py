@@ -25,8 +25,12 @@ from cogbaxter.tr.naming import fact_to_term, term_to_action
 from cogbaxter.world.symbolic import Human, SymbolicWorld
 
 PROGRAM = Path(__file__).resolve().parents[1] / "python/cogbaxter/tr/programs/two_arm_towers.qlg"
-TOWERS = (("t1", "ABCD", "left"), ("t2", "EFGH", "left"), ("t3", "IJKL", "right"),
-          ("t4", "MNOP", "right"))
+TOWERS = (
+    ("t1", "ABCD", "left"),
+    ("t2", "EFGH", "left"),
+    ("t3", "IJKL", "right"),
+    ("t4", "MNOP", "right"),
+)
 DT = 0.25
 
 
@@ -51,8 +55,9 @@ def with_tr(program: object, seed: int) -> tuple[int, float, list[list[tuple[str
         reaction = agent.react(world.time)
         actions = [term_to_action(a) for a in reaction.action_set]
         sent.append(actions)
-        if not actions and all(world.tower_built(letters, f"{arm}_table")
-                               for _, letters, arm in TOWERS):
+        if not actions and all(
+            world.tower_built(letters, f"{arm}_table") for _, letters, arm in TOWERS
+        ):
             break
         world.step(DT, actions)
     return len(sent), time.perf_counter() - start, sent
@@ -84,15 +89,23 @@ def main() -> None:
         cycles_total += cycles
         simulated.append(cycles * DT)
     rates.sort()
-    print(f"{runs} complete runs: four towers, two arms, 16 blocks, human for 20 s; "
-          f"{cycles_total} cycles, {statistics.median(simulated):.0f} simulated s per run "
-          f"(median)")
-    print(f"  closed loop with the TR agent: median {statistics.median(rates):.0f} cycles/s "
-          f"(spread {rates[0]:.0f} - {rates[-1]:.0f})")
-    print(f"  the same loop replaying the recorded actions without TR (baseline): "
-          f"loop with TR / baseline = {statistics.median(ratios):.1f}x")
-    print(f"  real-time factor at 20 Hz (the hierarchy's camera rate): "
-          f"{statistics.median(rates) / 20:.0f}x")
+    print(
+        f"{runs} complete runs: four towers, two arms, 16 blocks, human for 20 s; "
+        f"{cycles_total} cycles, {statistics.median(simulated):.0f} simulated s per run "
+        f"(median)"
+    )
+    print(
+        f"  closed loop with the TR agent: median {statistics.median(rates):.0f} cycles/s "
+        f"(spread {rates[0]:.0f} - {rates[-1]:.0f})"
+    )
+    print(
+        f"  the same loop replaying the recorded actions without TR (baseline): "
+        f"loop with TR / baseline = {statistics.median(ratios):.1f}x"
+    )
+    print(
+        f"  real-time factor at 20 Hz (the hierarchy's camera rate): "
+        f"{statistics.median(rates) / 20:.0f}x"
+    )
 
 
 if __name__ == "__main__":

@@ -6,13 +6,17 @@ true pose, with sensor noise (a fresh seed every frame), the room's brightness a
 blur. The frame is delivered ``latency`` seconds later (plus a seeded jitter, never
 overtaking an earlier frame); the sensing side sees the newest delivered frame.
 
-Each frame gets its own new image array, which is handed out read-only: a frame an upper
-node keeps in its belief never changes under it.
+Frames are handed out as read-only views of image buffers the camera recycles: a buffer is
+drawn into again only once no frame refers to it any more, so a frame an upper node keeps in
+its belief never changes under it, and a world whose frames are dropped after use allocates
+no image memory per frame (fresh 256 KB arrays cost more to fault in than a third of a
+render).
 """
 
 from __future__ import annotations
 
 import collections
+import sys
 import threading
 from dataclasses import dataclass
 
@@ -53,6 +57,7 @@ class CameraSettings:
 
 
 _renderers = threading.local()
+_lightings: dict[tuple[float, float, float], Lighting] = {}
 
 
 def shared_renderer(mode: tuple[int, int], color: bool) -> Renderer:
@@ -70,14 +75,30 @@ def shared_renderer(mode: tuple[int, int], color: bool) -> Renderer:
 
 @dataclass(frozen=True)
 class Capture:
-    """Ground truth of one exposure: what the renderer was given (for tests and video)."""
+    """Ground truth of one exposure: what the renderer was given (for tests and video).
+
+    Attributes:
+        sequence: the frame's number.
+        time: when it was exposed.
+        X_BaseCamera: the camera's true pose then.
+        boxes: the box scene drawn (rows ``first_row`` on of ``snapshot``, not copied).
+        snapshot: the physics scene's snapshot at that time (every body).
+        first_row: the snapshot row of ``boxes``' first row.
+        brightness: the exposure gain used.
+    """
 
     sequence: int
     time: float
     X_BaseCamera: NDArray[np.float64]
     boxes: BoxScene
     snapshot: spatial.BoxScene
+    first_row: int
     brightness: float
+
+    @property
+    def ids(self) -> list[str]:
+        """The body id of each row of ``boxes``."""
+        return self.snapshot.ids[self.first_row :]
 
 
 class HandCamera:
@@ -95,22 +116,32 @@ class HandCamera:
         self.model: CameraModel = shared_renderer(settings.mode, settings.color).camera
         self._seed = seed & 0xFFFFFFFF
         self._jitter = np.random.default_rng([seed, 1])
-        self._lighting: dict[float, Lighting] = {}
         self._pending: collections.deque[tuple[float, CameraFrame]] = collections.deque()
         self._last_delivery = -np.inf
         self.sequence = 0
         self.frame: CameraFrame | None = None
         self.last_capture: Capture | None = None
+        self._buffers: list[NDArray[np.uint8]] = []
+
+    def _free_buffer(self, shape: tuple[int, ...]) -> NDArray[np.uint8]:
+        """An image buffer no frame refers to (a frame's image is a view, which holds a
+        reference to its buffer), or a new one."""
+        for buffer in self._buffers:
+            # References: the list, the loop variable and getrefcount's argument.
+            if sys.getrefcount(buffer) <= 3:
+                return buffer
+        buffer = np.empty(shape, np.uint8)
+        self._buffers.append(buffer)
+        return buffer
 
     def _lighting_for(self, brightness: float) -> Lighting:
-        lighting = self._lighting.get(brightness)
+        # One Lighting object per setting, shared by the cameras: the renderer they share
+        # converts its settings only when handed a different object.
+        key = (brightness, self.settings.noise, self.settings.blur)
+        lighting = _lightings.get(key)
         if lighting is None:
-            lighting = Lighting(
-                brightness=brightness,
-                noise_sigma=self.settings.noise,
-                blur_sigma=self.settings.blur,
-            )
-            self._lighting[brightness] = lighting
+            lighting = Lighting(brightness=brightness, noise_sigma=key[1], blur_sigma=key[2])
+            _lightings[key] = lighting
         return lighting
 
     def capture(
@@ -119,17 +150,20 @@ class HandCamera:
         X_BaseCamera: NDArray[np.float64],
         boxes: BoxScene,
         snapshot: spatial.BoxScene,
+        first_row: int,
         dimming: float,
     ) -> None:
-        """Exposes a frame at ``time`` of ``boxes`` (the arrays of ``snapshot``, not copied)
-        from ``X_BaseCamera``; ``dimming`` multiplies the nominal brightness."""
+        """Exposes a frame at ``time`` of ``boxes`` (rows ``first_row`` on of ``snapshot``'s
+        arrays, not copied) from ``X_BaseCamera``; ``dimming`` multiplies the nominal
+        brightness."""
         brightness = self.settings.brightness * dimming
         # Looked up per call: the world may be stepped from another thread than built it.
         renderer = shared_renderer(self.settings.mode, self.settings.color)
-        image = np.empty(renderer.shape, np.uint8)
+        buffer = self._free_buffer(renderer.shape)
         # Seeds differ per camera and per frame, so no two frames share their noise.
         seed = (self._seed << 32) | (self.sequence & 0xFFFFFFFF)
-        renderer.render(X_BaseCamera, boxes, self._lighting_for(brightness), seed, image)
+        renderer.render(X_BaseCamera, boxes, self._lighting_for(brightness), seed, buffer)
+        image = buffer.view()
         image.setflags(write=False)
         frame = CameraFrame(self.arm, self.sequence, time, image, self.model)
         delay = self.settings.latency
@@ -139,7 +173,9 @@ class HandCamera:
         delivery = max(time + delay, self._last_delivery)
         self._last_delivery = delivery
         self._pending.append((delivery, frame))
-        self.last_capture = Capture(self.sequence, time, X_BaseCamera, boxes, snapshot, brightness)
+        self.last_capture = Capture(
+            self.sequence, time, X_BaseCamera, boxes, snapshot, first_row, brightness
+        )
         self.sequence += 1
 
     def deliver(self, now: float) -> None:

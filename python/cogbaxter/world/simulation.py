@@ -113,6 +113,7 @@ class BaxterWorld:
             )
         )
         X_Floor = yaw_pose(0.0, 0.0, FLOOR_Z - FLOOR_SIZE[2] / 2)
+        # The first body, so that camera frames can leave it out by slicing (see _capture).
         self.scene.add_table(FLOOR, X_Floor, size=list(FLOOR_SIZE), color=FLOOR_COLOR)
         for table in sc.tables.values():
             self.scene.add_table(table.name, table.X_BaseBox, size=list(table.box_size))
@@ -276,13 +277,19 @@ class BaxterWorld:
         poses = {arm: simulated.X_BaseCamera() for arm, simulated in self._arms.items()}
         t1 = _time.perf_counter()
         snapshot = self.scene.snapshot()
-        # The renderer reads the snapshot's arrays in place: no copy of the scene.
+        # The renderer reads the snapshot's arrays in place: no copy of the scene. The floor,
+        # the first row, is left out by slicing (still no copy): what the hand cameras see
+        # past the tables is the renderer's background, its "distant floor".
         boxes = vision.BoxScene(
-            snapshot.pose, snapshot.size, snapshot.color, snapshot.glyphs, snapshot.kind
+            snapshot.pose[1:],
+            snapshot.size[1:],
+            snapshot.color[1:],
+            snapshot.glyphs[1:],
+            snapshot.kind[1:],
         )
         dimming = self.human.dimming(self.time)
         for arm, camera in self.cameras.items():
-            camera.capture(self.time, poses[arm], boxes, snapshot, dimming)
+            camera.capture(self.time, poses[arm], boxes, snapshot, 1, dimming)
         t2 = _time.perf_counter()
         self.timing.kinematics += t1 - t0
         self.timing.rendering += t2 - t1

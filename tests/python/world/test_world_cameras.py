@@ -66,7 +66,7 @@ def test_the_scenes_visibility_queries_match_the_rendered_frames():
         renderer.render(capture.X_BaseCamera, capture.boxes)
         faces = renderer.face_ids()
         box_of_pixel = np.where(faces >= 0, faces // 6, -1)
-        ids = capture.snapshot.ids
+        ids = capture.ids
         points, owners = sample_points(world)
         seen = world.truth.visibility_of(points, "left")
         status, occluder = seen.status, seen.occluder

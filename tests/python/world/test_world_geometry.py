@@ -71,7 +71,7 @@ def test_the_hand_camera_sees_past_the_palm_and_between_the_fingers():
     renderer.render(capture.X_BaseCamera, capture.boxes)
     faces = renderer.face_ids()
     boxes = np.where(faces >= 0, faces // 6, -1)
-    ids = capture.snapshot.ids
+    ids = capture.ids
     share = {
         name: float(np.mean(boxes == ids.index(name)))
         for name in (
