@@ -30,7 +30,7 @@ from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.world.cameras import MODES
 from cogbaxter.world.human import EventKind, HumanSettings
 from cogbaxter.world.records import JointTargets
-from cogbaxter.world.scenario import Stack, load_scenario
+from cogbaxter.world.scenario import Stack, WorldScenario, load_scenario
 from cogbaxter.world.simulation import BaxterWorld, WorldTiming
 
 EXTRA = (
@@ -45,7 +45,7 @@ SWINGS = {  # fingertip positions each arm alternates between, 1 s apart
 }
 
 
-def scenario(mode: tuple[int, int]):
+def scenario(mode: tuple[int, int]) -> WorldScenario:
     """The paper's scenario with 12 blocks and a busier human."""
     paper = load_scenario("paper")
     human = HumanSettings(
@@ -68,7 +68,7 @@ def swing_targets(world: BaxterWorld) -> dict[str, list[JointTargets]]:
     return targets
 
 
-def run_world(world: BaxterWorld, targets, seconds: float) -> float:
+def run_world(world: BaxterWorld, targets: dict[str, list[JointTargets]], seconds: float) -> float:
     """Wall seconds for ``seconds`` of simulated time, full world steps."""
     cycles = round(seconds / world.cycle_period)
     per_swing = round(1.0 / world.cycle_period)
@@ -124,8 +124,8 @@ def main() -> None:
         wall = run_world(world, targets, seconds)
         full.append(seconds / wall)
         timing: WorldTiming = world.timing
-        for name in parts:
-            parts[name].append(getattr(timing, name) / seconds * 1000)
+        for name, values in parts.items():
+            values.append(getattr(timing, name) / seconds * 1000)
         overhead.append((wall - timing.total) / seconds * 1000)
         events += sum(e.applied for e in world.truth.events)
         baseline = BaxterWorld(sc)

@@ -150,6 +150,7 @@ class HandCamera:
         X_BaseCamera: NDArray[np.float64],
         boxes: BoxScene,
         snapshot: spatial.BoxScene,
+        *,
         first_row: int,
         dimming: float,
     ) -> None:

@@ -289,7 +289,7 @@ class BaxterWorld:
         )
         dimming = self.human.dimming(self.time)
         for arm, camera in self.cameras.items():
-            camera.capture(self.time, poses[arm], boxes, snapshot, 1, dimming)
+            camera.capture(self.time, poses[arm], boxes, snapshot, first_row=1, dimming=dimming)
         t2 = _time.perf_counter()
         self.timing.kinematics += t1 - t0
         self.timing.rendering += t2 - t1
