@@ -205,3 +205,24 @@ def test_the_arm_camera_sees_a_block_it_hovers_over():
     # The label's dark ring and light paper: the block's face is far from flat grey.
     patch = image[int(v) - 12 : int(v) + 12, int(u) - 12 : int(u) + 12]
     assert patch.max() - patch.min() > 80
+
+
+def test_a_kept_frame_never_changes_and_dropped_frames_free_their_buffers():
+    world = make_world(*PAPER_STACKS, camera=CameraSettings(mode=(320, 200), rate=20.0,
+                                                            noise=2.0))
+    kept = []
+    for _ in range(5):
+        world.step()
+        frame = world.frame("left")
+        kept.append((frame, frame.image.copy()))
+    for _ in range(20):
+        world.step()
+    for frame, pixels in kept:
+        np.testing.assert_array_equal(frame.image, pixels)
+    camera = world.cameras["left"]
+    assert len(camera._buffers) >= 5
+    kept.clear()
+    before = len(camera._buffers)
+    for _ in range(20):
+        world.step()
+    assert len(camera._buffers) == before  # recycled, not grown
