@@ -393,6 +393,8 @@ class Human:
             raise _SkipError(f"there is no table {table}")
         t = self.tables[table]
         edge = self.block.edge
+        if position is not None and not t.contains(*position, margin=edge / 2):
+            raise _SkipError(f"({position[0]:g}, {position[1]:g}) is not on {table}")
         z = t.top_centre[2] + edge / 2 + DROP_GAP
         obstacles = self._obstacles(scene)
         spots = (
@@ -552,6 +554,8 @@ class Human:
             letter = unused[int(self.random.integers(len(unused)))]
         elif scene.has(letter):
             raise _SkipError(f"there is a block {letter} already")
+        if len(letter) != 1 or not "A" <= letter <= "Z":
+            raise _SkipError(f"a block is named by one capital letter, not {letter!r}")
         choices = [*self.settings.tables, *self._clear_tops(scene, None)]
         X, onto = self._destination(scene, event, None, choices)
         b = self.block

@@ -235,10 +235,21 @@ def placed_stacks(scenario: WorldScenario) -> list[tuple[Stack, float, float, fl
     from every other stack.
 
     Raises:
-        StackError: for a stack off its table, overlapping another, or with no free spot.
+        StackError: for a stack on an unknown table, with bad or repeated letters or too many
+            blocks, off its table, overlapping another, or with no free spot.
     """
     rng = np.random.default_rng([scenario.seed, 11])
     edge = scenario.blocks.edge
+    seen: set[str] = set()
+    for k, stack in enumerate(scenario.stacks):
+        if stack.table not in scenario.tables:
+            raise StackError(k, f"there is no table {stack.table!r}")
+        for letter in stack.blocks:
+            if not "A" <= letter <= "Z" or letter in seen:
+                raise StackError(k, f"block {letter!r}: not a capital letter, or not unique")
+            seen.add(letter)
+        if not 1 <= len(stack.blocks) <= MAX_STACK:
+            raise StackError(k, f"a stack has 1 to {MAX_STACK} blocks, not {len(stack.blocks)}")
     clearance = 0.01
     footprints: list[tuple[int, np.ndarray]] = []
 

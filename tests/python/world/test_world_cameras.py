@@ -208,8 +208,7 @@ def test_the_arm_camera_sees_a_block_it_hovers_over():
 
 
 def test_a_kept_frame_never_changes_and_dropped_frames_free_their_buffers():
-    world = make_world(*PAPER_STACKS, camera=CameraSettings(mode=(320, 200), rate=20.0,
-                                                            noise=2.0))
+    world = make_world(*PAPER_STACKS, camera=CameraSettings(mode=(320, 200), rate=20.0, noise=2.0))
     kept = []
     for _ in range(5):
         world.step()

@@ -161,6 +161,8 @@ def test_events_that_cannot_apply_are_skipped_and_logged():
         HumanEvent(0.5, EventKind.REMOVE, block="Z"),  # no Z
         HumanEvent(0.6, EventKind.PUT, block="C", onto="C"),  # onto itself
         HumanEvent(0.7, EventKind.TAKE, block="C"),  # C is on a table, not a tower
+        HumanEvent(0.8, EventKind.ADD, block="q", onto="left_table"),  # not a block's name
+        HumanEvent(0.9, EventKind.MOVE, block="C", onto="left_table", position=(0.9, 0.7)),
         HumanEvent(5.0, EventKind.REMOVE, block="D"),  # held by the left gripper by then
         HumanEvent(5.1, EventKind.PUT, block="C", onto="D"),  # in the gripper: no
     )
@@ -179,6 +181,8 @@ def test_events_that_cannot_apply_are_skipped_and_logged():
         (EventKind.REMOVE, "skipped: there is no block Z"),
         (EventKind.PUT, "skipped: cannot put C on itself"),
         (EventKind.TAKE, "skipped: C is not on a tower"),
+        (EventKind.ADD, "skipped: a block is named by one capital letter, not 'q'"),
+        (EventKind.MOVE, "skipped: (0.9, 0.7) is not on left_table"),
         (EventKind.REMOVE, "skipped: D is held by the left gripper"),
         (EventKind.PUT, "skipped: D is held by the left gripper"),
     ]

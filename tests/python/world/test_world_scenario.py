@@ -12,6 +12,9 @@ from cogbaxter.cli import main
 from cogbaxter.errors import CogbaxterError, SourceError
 from cogbaxter.world.human import EventKind
 from cogbaxter.world.scenario import (
+    Stack,
+    StackError,
+    WorldScenario,
     builtin_scenarios,
     load_scenario,
     parse_scenario,
@@ -289,3 +292,17 @@ def test_scenario_times_are_checked():
     assert s.human.until == 5.0
     assert parse_scenario("", "empty.toml").human.until == math.inf
     assert Path(load_scenario("paper").source).name == "paper.toml"
+
+
+@pytest.mark.parametrize(
+    ("stack", "message"),
+    [
+        (Stack("attic", "A"), "there is no table 'attic'"),
+        (Stack("left_table", "AA"), "block 'A': not a capital letter, or not unique"),
+        (Stack("left_table", "a"), "not a capital letter"),
+        (Stack("left_table", "ABCDEF"), "a stack has 1 to 5 blocks"),
+    ],
+)
+def test_a_scenario_built_in_code_is_checked_too(stack, message):
+    with pytest.raises(StackError, match=message):
+        BaxterWorld(WorldScenario(stacks=(stack,)))
