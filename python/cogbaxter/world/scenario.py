@@ -99,6 +99,7 @@ from cogbaxter.world.cameras import MODES, CameraSettings
 from cogbaxter.world.human import BlockStyle, EventKind, HumanEvent, HumanSettings
 from cogbaxter.world.layout import ArmHome, Table
 from cogbaxter.world.placement import box_overlaps, yaw_pose
+from cogbaxter.world.robot import WORLD_GRIPPER
 
 ARMS = ("left", "right")
 MAX_STACK = layout.REACH_STACK_HEIGHT
@@ -391,7 +392,15 @@ def read_scenario(doc: config.Document, default_name: str = "scenario") -> World
 
 
 def _physics(s: config.Section) -> PhysicsSettings:
-    rate = s.number("rate", 240.0, minimum=60.0, maximum=2000.0)
+    rate = s.number("rate", 240.0, minimum=0.0, maximum=2000.0, exclusive_minimum=True)
+    # Bullet steps the grippers' spring mount stably only if it is slow enough (scene.h).
+    slowest = 4.0 * math.sqrt(WORLD_GRIPPER.mount_stiffness / WORLD_GRIPPER.mass)
+    if rate < slowest:
+        raise s.error(
+            "rate",
+            f"must be at least {math.ceil(slowest)} Hz for the grippers' spring mount "
+            f"({WORLD_GRIPPER.mount_stiffness:g} N/m on {WORLD_GRIPPER.mass:g} kg), got {rate:g}",
+        )
     cycle_rate = s.number("cycle_rate", 20.0, minimum=0.0, exclusive_minimum=True)
     iterations = s.integer("solver_iterations", 10, minimum=1, maximum=200)
     s.finish()
