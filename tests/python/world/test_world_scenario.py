@@ -114,8 +114,13 @@ BAD = [
     ("[camera]\nrate = 7.0\n", 2, 1, "camera.rate: 7 Hz must divide the physics rate", ""),
     ("[physics]\ncycle_rate = 7\n", 2, 1, "physics.cycle_rate: 7 Hz must divide", ""),
     ("[physics]\nrate = -240\n", 2, 1, "physics.rate: must be greater than 0", ""),
-    ("[physics]\nrate = 120\ncycle_rate = 20\n", 2, 1,
-     "physics.rate: must be at least 220 Hz for the grippers' spring mount", ""),
+    (
+        "[physics]\nrate = 120\ncycle_rate = 20\n",
+        2,
+        1,
+        "physics.rate: must be at least 220 Hz for the grippers' spring mount",
+        "",
+    ),
     (
         '[[stacks]]\ntable = "left_table"\nblocks = "ab"\n',
         3,
