@@ -8,6 +8,7 @@
 #include "common/error.h"
 #include "kinematics/kinematics_py.h"
 #include "spatial/spatial_py.h"
+#include "vision/vision_py.h"
 
 namespace py = pybind11;
 
@@ -42,6 +43,8 @@ PYBIND11_MODULE(_core, m) {
 
   register_kinematics(m.def_submodule("kinematics", "Chains of a URDF: FK, Jacobian, IK."));
   register_spatial(m.def_submodule("spatial", "The Bullet scene of the blocks world."));
+  py::module_ vision = m.def_submodule("vision", "Camera model, box-scene renderer, block detector.");
+  register_vision(vision);
 
   m.def("build_info", &build_info,
         "Versions and flags the compiled core was built with, for bug reports.");
