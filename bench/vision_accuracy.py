@@ -21,7 +21,7 @@ import math
 import sys
 import time
 from collections import Counter, defaultdict
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from cogbaxter import vision
 from vision_scenes import (
     BLOCK,
+    Frame,
     face_axes,
     label_visibility,
     make_frame,
@@ -59,24 +60,18 @@ def truth_label(symbol: str, alphabet: str) -> str:
     return symbol if symbol in alphabet else "unknown"
 
 
-def evaluate(args: argparse.Namespace) -> None:
-    width, height = (int(v) for v in args.mode.split("x"))
-    camera = vision.CameraModel.baxter_hand(width, height)
-    renderer = vision.Renderer(camera)
-    detector = vision.Detector(camera, alphabet=args.alphabet)
-    rng = np.random.default_rng(args.seed)
-    records: list[BlockRecord] = []
-    false_positives = 0
-    occluded_total = 0
-    occluded_reported = 0
-    frames_with_fp = 0
-    started = time.perf_counter()
-    for _ in range(args.frames):
-        frame = make_frame(rng, camera, args.alphabet, int(rng.integers(1, 13)))
-        image = renderer.render(frame.X_WorldCamera, frame.scene, frame.lighting)
-        label_visibility(frame, camera, renderer.face_ids())
-        detections = detector.detect(image)
+@dataclass
+class Tally:
+    """Outcomes of one detector configuration over a set of frames."""
 
+    records: list[BlockRecord] = field(default_factory=list)
+    false_positives: int = 0
+    frames_with_fp: int = 0
+    occluded_total: int = 0
+    occluded_reported: int = 0
+
+    def score(self, frame: Frame, detections: list[vision.Detection], alphabet: str) -> None:
+        """Matches detections to the frame's blocks and records what happened."""
         matched: dict[int, vision.Detection] = {}
         fp = 0
         for d in detections:
@@ -86,9 +81,8 @@ def evaluate(args: argparse.Namespace) -> None:
                 fp += 1
             else:
                 matched[k] = d
-        false_positives += fp
-        frames_with_fp += fp > 0
-
+        self.false_positives += fp
+        self.frames_with_fp += fp > 0
         for k, block in enumerate(frame.blocks):
             visible = block.best_full_view() <= VISIBLE_VIEW
             occluded = (
@@ -96,8 +90,8 @@ def evaluate(args: argparse.Namespace) -> None:
                 and block.best_partial_view() <= VISIBLE_VIEW
             )
             if occluded:
-                occluded_total += 1
-                occluded_reported += k in matched
+                self.occluded_total += 1
+                self.occluded_reported += k in matched
             if not visible:
                 continue
             d = matched.get(k)
@@ -110,9 +104,9 @@ def evaluate(args: argparse.Namespace) -> None:
                 face = max(range(6), key=lambda f: face_axes(block.X_CameraBox, f)[0] @ normal)
                 _, right, up = face_axes(block.X_CameraBox, face)
                 yaw_error = abs(wrap_quarter(d.yaw - yaw_of([right, up])))
-            records.append(
+            self.records.append(
                 BlockRecord(
-                    truth_label(block.symbol, args.alphabet),
+                    truth_label(block.symbol, alphabet),
                     predicted,
                     position_error,
                     yaw_error,
@@ -121,47 +115,116 @@ def evaluate(args: argparse.Namespace) -> None:
                     frame.spec.noise_sigma,
                 )
             )
-    elapsed = time.perf_counter() - started
 
-    found = [r for r in records if r.predicted != "missed"]
-    correct = [r for r in found if r.predicted == r.truth]
-    errors = np.array([r.position_error for r in found])
-    yaw_errors = np.degrees([r.yaw_error for r in found])
+    def summary(self, frames: int) -> dict[str, str]:
+        """The headline figures, formatted."""
+        found = [r for r in self.records if r.predicted != "missed"]
+        correct = [r for r in found if r.predicted == r.truth]
+        errors = np.array([r.position_error for r in found]) * 1000
+        yaw = np.degrees([r.yaw_error for r in found])
+        return {
+            "visible blocks": f"{len(self.records)}",
+            "recall of visible blocks": f"{100 * len(found) / max(1, len(self.records)):.2f} %",
+            "letter accuracy (found blocks)": f"{100 * len(correct) / max(1, len(found)):.2f} %",
+            "false positives per frame": f"{self.false_positives / frames:.4f} "
+            f"({self.frames_with_fp} frames)",
+            "partly occluded blocks reported": f"{self.occluded_reported} of {self.occluded_total}",
+            "position error median": f"{np.median(errors):.2f} mm" if len(errors) else "-",
+            "position error p95": f"{np.percentile(errors, 95):.2f} mm" if len(errors) else "-",
+            "yaw error median / p95": f"{np.median(yaw):.2f} / {np.percentile(yaw, 95):.2f} deg"
+            if len(yaw)
+            else "-",
+        }
+
+
+TARGETS = {
+    "recall of visible blocks": ">= 99 %",
+    "letter accuracy (found blocks)": ">= 99.5 %",
+    "false positives per frame": "<= 0.01",
+    "partly occluded blocks reported": "rejected",
+    "position error median": "<= 3 mm",
+    "position error p95": "<= 8 mm",
+}
+
+
+def up_in_camera(frame: Frame) -> np.ndarray:
+    """The world's up direction in the camera frame (what the arm's kinematics give)."""
+    return frame.X_WorldCamera[:3, :3].T @ np.array([0.0, 0.0, 1.0])
+
+
+def run(
+    args: argparse.Namespace, rng: np.random.Generator, frames: int, **ranges: object
+) -> tuple[Tally, Tally]:
+    """Scores `frames` generated frames without and with the up direction."""
+    width, height = (int(v) for v in args.mode.split("x"))
+    camera = vision.CameraModel.baxter_hand(width, height)
+    renderer = vision.Renderer(camera)
+    detector = vision.Detector(camera, alphabet=args.alphabet)
+    plain, with_up = Tally(), Tally()
+    for _ in range(frames):
+        frame = make_frame(rng, camera, args.alphabet, int(rng.integers(1, 13)), **ranges)
+        image = renderer.render(frame.X_WorldCamera, frame.scene, frame.lighting)
+        label_visibility(frame, camera, renderer.face_ids())
+        plain.score(frame, detector.detect(image), args.alphabet)
+        with_up.score(frame, detector.detect(image, up_in_camera(frame)), args.alphabet)
+    return plain, with_up
+
+
+def evaluate(args: argparse.Namespace) -> None:
+    rng = np.random.default_rng(args.seed)
+    started = time.perf_counter()
+    plain, with_up = run(args, rng, args.frames)
+    elapsed = time.perf_counter() - started
     print(
         f"vision_accuracy: {args.frames} frames at {args.mode}, seed {args.seed}, "
         f"alphabet {args.alphabet} ({elapsed:.1f} s)"
     )
     print()
-    print("| metric | value | target |")
-    print("|---|---|---|")
-    print(f"| visible blocks | {len(records)} | |")
-    print(
-        f"| recall of visible blocks | {100 * len(found) / max(1, len(records)):.2f} % | >= 99 % |"
+    a, b = plain.summary(args.frames), with_up.summary(args.frames)
+    print("| metric | detect(image) | detect(image, up_Camera) | target |")
+    print("|---|---|---|---|")
+    for key in a:
+        print(f"| {key} | {a[key]} | {b[key]} | {TARGETS.get(key, '')} |")
+    print()
+    print("Breakdowns below: detect(image), no up direction.")
+    print()
+    print_confusion(plain.records, args.alphabet)
+    print()
+    print_breakdown(plain.records, "brightness", lambda r: r.brightness, [0.4, 0.6, 0.8, 1.0, 1.21])
+    print()
+    depths = [0.1, 0.25, 0.35, 0.45, 0.8]
+    print_breakdown(plain.records, "block depth (m)", lambda r: r.depth, depths)
+    print()
+    print_breakdown(plain.records, "noise sigma", lambda r: r.noise, [0.0, 2.0, 4.0, 6.0, 8.01])
+    if args.sweep:
+        print()
+        sweep(args, rng)
+
+
+def sweep(args: argparse.Namespace, rng: np.random.Generator) -> None:
+    """Where it breaks down: darker and farther than the required range."""
+    frames = max(20, args.frames // 10)
+    print(f"Beyond the required range ({frames} frames per row, noise up to 8, no up direction)")
+    print()
+    print("| condition | visible | recall | letter accuracy | position median / p95 (mm) |")
+    print("|---|---|---|---|---|")
+    for brightness in (0.3, 0.2, 0.15, 0.1, 0.07):
+        plain, _ = run(args, rng, frames, brightness_range=(brightness, brightness))
+        print(f"| brightness {brightness} | " + _row(plain.records))
+    for height in (0.7, 0.8, 0.9, 1.0, 1.2):
+        plain, _ = run(args, rng, frames, height_range=(height, height))
+        print(f"| camera {height} m above the table | " + _row(plain.records))
+
+
+def _row(records: list[BlockRecord]) -> str:
+    found = [r for r in records if r.predicted != "missed"]
+    correct = [r for r in found if r.predicted == r.truth]
+    err = np.array([r.position_error for r in found]) * 1000
+    position = f"{np.median(err):.2f} / {np.percentile(err, 95):.2f}" if len(err) else "-"
+    return (
+        f"{len(records)} | {100 * len(found) / max(1, len(records)):.1f} % | "
+        f"{100 * len(correct) / max(1, len(found)):.1f} % | {position} |"
     )
-    print(
-        f"| letter accuracy (found blocks) | {100 * len(correct) / max(1, len(found)):.2f} % "
-        "| >= 99.5 % |"
-    )
-    print(
-        f"| false positives per frame | {false_positives / args.frames:.4f} "
-        f"({frames_with_fp} frames) | <= 0.01 |"
-    )
-    print(f"| partly occluded blocks reported | {occluded_reported} of {occluded_total} | 0 |")
-    if len(errors):
-        print(f"| position error median | {1000 * np.median(errors):.2f} mm | <= 3 mm |")
-        print(f"| position error p95 | {1000 * np.percentile(errors, 95):.2f} mm | <= 8 mm |")
-        print(
-            f"| yaw error median / p95 | {np.median(yaw_errors):.2f} / "
-            f"{np.percentile(yaw_errors, 95):.2f} deg | |"
-        )
-    print()
-    print_confusion(records, args.alphabet)
-    print()
-    print_breakdown(records, "brightness", lambda r: r.brightness, [0.4, 0.6, 0.8, 1.0, 1.21])
-    print()
-    print_breakdown(records, "block depth (m)", lambda r: r.depth, [0.1, 0.25, 0.35, 0.45, 0.7])
-    print()
-    print_breakdown(records, "noise sigma", lambda r: r.noise, [0.0, 2.0, 4.0, 6.0, 8.01])
 
 
 def print_confusion(records: list[BlockRecord], alphabet: str) -> None:
@@ -204,6 +267,7 @@ def main() -> int:
     parser.add_argument("--mode", default="640x400", help="Baxter hand-camera mode, WxH")
     parser.add_argument("--alphabet", default="ABCLTO")
     parser.add_argument("--quick", action="store_true", help="100 frames, a smoke run")
+    parser.add_argument("--sweep", action="store_true", help="also darker and farther frames")
     args = parser.parse_args()
     if args.quick:
         args.frames = 100

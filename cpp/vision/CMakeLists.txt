@@ -1,9 +1,11 @@
 # cogbaxter_vision: the camera model, the box-scene renderer and the block detector.
 add_library(cogbaxter_vision STATIC
+  blobs.cc
   box_scene.cc
   camera.cc
   detector.cc
   glyph_atlas.cc
+  image_kernels.cc
   renderer.cc
   raster_kernels.cc
   sensor_noise.cc

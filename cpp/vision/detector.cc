@@ -2,15 +2,15 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
+#include "vision/blobs.h"
 #include "vision/glyph_atlas.h"
+#include "vision/image_kernels.h"
 #include "vision/label.h"
 #include "vision/square_pose.h"
 
@@ -22,11 +22,12 @@ constexpr int kGrid = 16;           // glyph sampling grid, cells per side
 constexpr int kCells = kGrid * kGrid;
 constexpr int kTile = 4;            // candidate-stage tiles, decimated pixels
 constexpr double kDarkRatio = 0.4;  // a tile region holds ink if its min <= this * its max
+static_assert(kDarkRatio == 0.4, "find_candidates tests 5 lo <= 2 hi");
 // Thresholds sit between a region's darkest and brightest values in the log domain (offset
 // by kLogOffset grey levels so that noise near black does not dominate), a little towards the
 // bright end: reflectance ratios, not differences, separate ink from paper under uneven light.
 constexpr double kLogOffset = 8.0;
-constexpr double kLogFraction = 0.6;
+constexpr double kLogFraction = 0.55;
 // Two glyphs more similar than this under some quarter turn cannot be told apart reliably.
 constexpr double kIndistinguishable = 0.95;
 // A non-alphabet glyph must beat the best alphabet glyph by this much to make a symbol
@@ -37,17 +38,83 @@ constexpr double kRivalMargin = 0.02;
 constexpr double kRingBand = (label::kRingOuter + label::kRingInner) / 4;
 constexpr double kMarginBand = (label::kPaper + label::kRingOuter) / 4;
 constexpr double kInnerBand = (label::kRingInner + label::kGlyphBox) / 4 + 0.01;
-constexpr int kBandSamplesPerSide = 24;
+constexpr int kBandSamplesPerSide = 16;
 // Edge fitting: points per side, search step along the normal, straightness limits.
 constexpr double kStep = 0.5;
 constexpr double kMaxEdgeRms = 0.75;       // pixels
 constexpr double kMinEdgeFraction = 0.6;   // of the points sampled on a side
+// Coarse corners can be a few pixels off, which tilts a rough pose by up to this much.
+constexpr double kObliqueSlack = 0.26;  // 15 degrees
+// A pose is ambiguous when the other planar branch reprojects nearly as well (its error at
+// most 1 / kAmbiguousRatio times larger) and puts the block elsewhere (by more than
+// kAmbiguousSeparation block sizes).
+constexpr double kAmbiguousRatio = 0.85;
+constexpr double kAmbiguousSeparation = 0.2;
+// With an up direction, a branch whose face is within this of level or upright (radians)
+// wins over one that is this much further off.
+constexpr double kRestingTolerance = 0.17;  // 10 degrees
+// Spacing of the undistortion table, pixels.
+constexpr int kUndistortSpacing = 4;
+// Smallest ring side the candidate stage considers, decimated pixels.
+constexpr int kMinSide = 5;
 
-float bilinear(const cv::Mat& image, double x, double y) {
-  x = std::clamp(x, 0.0, image.cols - 1.001);
-  y = std::clamp(y, 0.0, image.rows - 1.001);
+// Area average over factor x factor blocks (the image's size is a multiple of factor, or the
+// last partial row and column are dropped). The detector's own, rather than cv::resize, so
+// that detection stays on the calling thread (OpenCV may use a thread pool) and allocates
+// nothing.
+void decimate(const cv::Mat& in, int factor, cv::Mat* out) {
+  const int w = in.cols / factor, h = in.rows / factor;
+  out->create(h, w, CV_8UC1);
+  const int n = factor * factor;
+  for (int y = 0; y < h; ++y) {
+    std::uint8_t* o = out->ptr<std::uint8_t>(y);
+    if (factor == 2) {
+      kernels::decimate2_row(in.ptr<std::uint8_t>(2 * y), in.ptr<std::uint8_t>(2 * y + 1), w, o);
+      continue;
+    }
+    for (int x = 0; x < w; ++x) {
+      int sum = 0;
+      for (int dy = 0; dy < factor; ++dy) {
+        const std::uint8_t* row = in.ptr<std::uint8_t>(factor * y + dy) + factor * x;
+        for (int dx = 0; dx < factor; ++dx) sum += row[dx];
+      }
+      o[x] = static_cast<std::uint8_t>((sum + n / 2) / n);
+    }
+  }
+}
+
+// The candidate threshold for a region whose darkest and brightest values are lo and hi,
+// as a table indexed lo * 256 + hi (built once per process).
+const std::uint8_t* threshold_table() {
+  static const std::vector<std::uint8_t> table = [] {
+    std::vector<std::uint8_t> t(256 * 256);
+    for (int lo = 0; lo < 256; ++lo) {
+      for (int hi = 0; hi < 256; ++hi) {
+        const double thr = std::pow(lo + kLogOffset, 1.0 - kLogFraction) *
+                               std::pow(hi + kLogOffset, kLogFraction) - kLogOffset;
+        t[lo * 256 + hi] = static_cast<std::uint8_t>(std::clamp(std::lround(thr), 1L, 255L));
+      }
+    }
+    return t;
+  }();
+  return table.data();
+}
+
+// Bilinear interpolation at a point known to have its 2x2 neighbourhood inside the image.
+inline float bilinear_inside(const std::uint8_t* data, std::size_t step, float x, float y) {
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-  const float ax = static_cast<float>(x - x0), ay = static_cast<float>(y - y0);
+  const float ax = x - x0, ay = y - y0;
+  const std::uint8_t* p = data + y0 * step + x0;
+  const float top = p[0] + (p[1] - p[0]) * ax;
+  const float bottom = p[step] + (p[step + 1] - p[step]) * ax;
+  return top + (bottom - top) * ay;
+}
+
+float bilinear(const cv::Mat& image, double xd, double yd) {
+  const float x = std::clamp(static_cast<float>(xd), 0.0f, image.cols - 1.001f);
+  const float y = std::clamp(static_cast<float>(yd), 0.0f, image.rows - 1.001f);
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const float ax = x - x0, ay = y - y0;
   const std::uint8_t* p = image.ptr<std::uint8_t>(y0) + x0;
   const std::size_t step = image.step[0];
   const float top = p[0] + (p[1] - p[0]) * ax;
@@ -93,11 +160,7 @@ bool normalize(float* cells) {
   return true;
 }
 
-float dot(const float* a, const float* b) {
-  float s = 0.0f;
-  for (int i = 0; i < kCells; ++i) s += a[i] * b[i];
-  return s;
-}
+float dot(const float* a, const float* b) { return kernels::dot(a, b, kCells); }
 
 // Largest similarity of two normalised grids over the quarter turns of the first.
 double turned_similarity(const float* a, const float* b) {
@@ -122,13 +185,17 @@ Line fit_line(const Eigen::Vector2d* points, int count) {
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   for (int i = 0; i < count; ++i) centroid += points[i];
   centroid /= count;
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  double sxx = 0.0, sxy = 0.0, syy = 0.0;
   for (int i = 0; i < count; ++i) {
     const Eigen::Vector2d d = points[i] - centroid;
-    scatter += d * d.transpose();
+    sxx += d.x() * d.x();
+    sxy += d.x() * d.y();
+    syy += d.y() * d.y();
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
-  const Eigen::Vector2d n = eig.eigenvectors().col(0);  // smallest eigenvalue: the normal
+  // The scatter's major axis is at angle theta = atan2(2 sxy, sxx - syy) / 2; the normal is
+  // perpendicular to it.
+  const double theta = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
+  const Eigen::Vector2d n(-std::sin(theta), std::cos(theta));
   return {n, n.dot(centroid)};
 }
 
@@ -182,9 +249,7 @@ Detector::Detector(const CameraModel& camera, const DetectorConfig& config)
   if (camera.width() / decimation_ < 3 * kTile || camera.height() / decimation_ < 3 * kTile) {
     fail("image too small for decimation " + std::to_string(decimation_));
   }
-  for (int v = 0; v < 256; ++v) {
-    log_table_[v] = static_cast<float>(std::log(v + kLogOffset));
-  }
+  (void)threshold_table();
 
   const GlyphAtlas& atlas = GlyphAtlas::printable_ascii();
   auto make_template = [&](std::int32_t cp) {
@@ -236,6 +301,38 @@ Detector::Detector(const CameraModel& camera, const DetectorConfig& config)
     }
   }
   cells_.resize(kCells);
+  if (!camera.distortion().is_zero()) {
+    undistort_columns_ = camera.width() / kUndistortSpacing + 2;
+    undistort_rows_ = camera.height() / kUndistortSpacing + 2;
+    undistorted_.resize(2 * static_cast<std::size_t>(undistort_columns_) * undistort_rows_);
+    double* out = undistorted_.data();
+    for (int y = 0; y < undistort_rows_; ++y) {
+      for (int x = 0; x < undistort_columns_; ++x, out += 2) {
+        const Eigen::Vector2d q =
+            camera.undistort(Eigen::Vector2d(x * kUndistortSpacing, y * kUndistortSpacing));
+        out[0] = q.x();
+        out[1] = q.y();
+      }
+    }
+  }
+}
+
+Eigen::Vector2d Detector::undistort(const Eigen::Vector2d& pixel) const {
+  if (undistorted_.empty()) return camera_.undistort(pixel);
+  // Bilinear in a table of normalised coordinates every kUndistortSpacing pixels: the map is
+  // smooth, so this is within about 1e-3 pixel of the exact inverse, and the table is small
+  // enough to stay in cache.
+  const double gx = pixel.x() / kUndistortSpacing, gy = pixel.y() / kUndistortSpacing;
+  if (!(gx >= 0.0 && gx < undistort_columns_ - 1 && gy >= 0.0 && gy < undistort_rows_ - 1)) {
+    return camera_.undistort(pixel);  // outside the table
+  }
+  const int x0 = static_cast<int>(gx), y0 = static_cast<int>(gy);
+  const double ax = gx - x0, ay = gy - y0;
+  const double* t = undistorted_.data() + 2 * (static_cast<std::size_t>(y0) * undistort_columns_ + x0);
+  const double* b = t + 2 * static_cast<std::size_t>(undistort_columns_);
+  const double top_x = t[0] + (t[2] - t[0]) * ax, top_y = t[1] + (t[3] - t[1]) * ax;
+  const double bottom_x = b[0] + (b[2] - b[0]) * ax, bottom_y = b[1] + (b[3] - b[1]) * ax;
+  return {top_x + (bottom_x - top_x) * ay, top_y + (bottom_y - top_y) * ay};
 }
 
 bool Detector::find_candidates() {
@@ -244,35 +341,56 @@ bool Detector::find_candidates() {
   const int w = small.cols, h = small.rows;
   const int tw = (w + kTile - 1) / kTile, th = (h + kTile - 1) / kTile;
   const std::size_t tiles = static_cast<std::size_t>(tw) * th;
-  tile_min_.assign(tiles, 255);
-  tile_max_.assign(tiles, 0);
-  for (int y = 0; y < h; ++y) {
-    const std::uint8_t* row = small.ptr<std::uint8_t>(y);
-    std::uint8_t* mn = tile_min_.data() + static_cast<std::size_t>(y / kTile) * tw;
-    std::uint8_t* mx = tile_max_.data() + static_cast<std::size_t>(y / kTile) * tw;
-    for (int x = 0; x < w; ++x) {
-      const int t = x / kTile;
-      mn[t] = std::min(mn[t], row[x]);
-      mx[t] = std::max(mx[t], row[x]);
+  tile_min_.resize(tiles);
+  tile_max_.resize(tiles);
+  column_min_.resize(w);
+  column_max_.resize(w);
+  for (int ty = 0; ty < th; ++ty) {
+    // Min and max down each column of the tile row (vectorises), then across each tile.
+    const int y0 = ty * kTile, y1 = std::min(h, y0 + kTile);
+    std::uint8_t* cmin = column_min_.data();
+    std::uint8_t* cmax = column_max_.data();
+    std::copy_n(small.ptr<std::uint8_t>(y0), w, cmin);
+    std::copy_n(small.ptr<std::uint8_t>(y0), w, cmax);
+    for (int y = y0 + 1; y < y1; ++y) kernels::min_max_accumulate(small.ptr<std::uint8_t>(y), w, cmin, cmax);
+    for (int tx = 0; tx < tw; ++tx) {
+      std::uint8_t lo = 255, hi = 0;
+      for (int x = tx * kTile; x < std::min(w, (tx + 1) * kTile); ++x) {
+        lo = std::min(lo, cmin[x]);
+        hi = std::max(hi, cmax[x]);
+      }
+      tile_min_[static_cast<std::size_t>(ty) * tw + tx] = lo;
+      tile_max_[static_cast<std::size_t>(ty) * tw + tx] = hi;
     }
   }
   // A threshold of 0 marks a region without ink on paper: no pixel is below it.
+  const std::uint8_t* thresholds = threshold_table();
+  // Each tile's 3x3 neighbourhood, separably: across (into the spread buffers), then down.
+  spread_min_.resize(tiles);
+  spread_max_.resize(tiles);
+  for (int ty = 0; ty < th; ++ty) {
+    const std::uint8_t* mn = tile_min_.data() + static_cast<std::size_t>(ty) * tw;
+    const std::uint8_t* mx = tile_max_.data() + static_cast<std::size_t>(ty) * tw;
+    std::uint8_t* smn = spread_min_.data() + static_cast<std::size_t>(ty) * tw;
+    std::uint8_t* smx = spread_max_.data() + static_cast<std::size_t>(ty) * tw;
+    for (int tx = 0; tx < tw; ++tx) {
+      const int a = std::max(0, tx - 1), b = std::min(tw - 1, tx + 1);
+      smn[tx] = std::min({mn[a], mn[tx], mn[b]});
+      smx[tx] = std::max({mx[a], mx[tx], mx[b]});
+    }
+  }
   tile_thr_.assign(tiles, 0);
   bool any = false;
+  const int min_contrast = static_cast<int>(std::ceil(config_.min_contrast));
   for (int ty = 0; ty < th; ++ty) {
+    const std::size_t up = static_cast<std::size_t>(std::max(0, ty - 1)) * tw;
+    const std::size_t here = static_cast<std::size_t>(ty) * tw;
+    const std::size_t down = static_cast<std::size_t>(std::min(th - 1, ty + 1)) * tw;
     for (int tx = 0; tx < tw; ++tx) {
-      int lo = 255, hi = 0;
-      for (int dy = std::max(0, ty - 1); dy <= std::min(th - 1, ty + 1); ++dy) {
-        for (int dx = std::max(0, tx - 1); dx <= std::min(tw - 1, tx + 1); ++dx) {
-          lo = std::min<int>(lo, tile_min_[static_cast<std::size_t>(dy) * tw + dx]);
-          hi = std::max<int>(hi, tile_max_[static_cast<std::size_t>(dy) * tw + dx]);
-        }
-      }
-      if (hi - lo >= config_.min_contrast && lo <= kDarkRatio * hi) {
-        const double log_thr = log_table_[lo] + kLogFraction * (log_table_[hi] - log_table_[lo]);
-        const double thr = std::exp(log_thr) - kLogOffset;
-        tile_thr_[static_cast<std::size_t>(ty) * tw + tx] =
-            static_cast<std::uint8_t>(std::clamp(std::lround(thr), 1L, 255L));
+      const int lo = std::min({spread_min_[up + tx], spread_min_[here + tx], spread_min_[down + tx]});
+      const int hi = std::max({spread_max_[up + tx], spread_max_[here + tx], spread_max_[down + tx]});
+      if (hi - lo >= min_contrast && 5 * lo <= 2 * hi) {  // lo <= kDarkRatio * hi
+        tile_thr_[here + tx] = thresholds[lo * 256 + hi];
         any = true;
       }
     }
@@ -282,68 +400,101 @@ bool Detector::find_candidates() {
   if (!any) return false;
 
   binary_.create(h, w, CV_8UC1);
+  std::uint8_t* thr = column_min_.data();  // reused: the threshold of each column
   for (int y = 0; y < h; ++y) {
-    const std::uint8_t* row = small.ptr<std::uint8_t>(y);
-    const std::uint8_t* thr = tile_thr_.data() + static_cast<std::size_t>(y / kTile) * tw;
-    std::uint8_t* out = binary_.ptr<std::uint8_t>(y);
-    for (int x = 0; x < w; ++x) out[x] = row[x] < thr[x / kTile] ? 255 : 0;
+    if (y % kTile == 0) {
+      const std::uint8_t* tile = tile_thr_.data() + static_cast<std::size_t>(y / kTile) * tw;
+      for (int x = 0; x < w; ++x) thr[x] = tile[x / kTile];
+    }
+    kernels::below(small.ptr<std::uint8_t>(y), thr, w, binary_.ptr<std::uint8_t>(y));
   }
-  // Outer boundaries only (holes are the ring's inside and glyph counters), but at every
-  // depth: a ring sits inside the dark blob of its block's side faces and the table around it.
-  cv::findContours(binary_, contours_, hierarchy_, cv::RETR_CCOMP, cv::CHAIN_APPROX_SIMPLE);
-
-  const double sx = static_cast<double>(grey_.cols) / w, sy = static_cast<double>(grey_.rows) / h;
-  constexpr double kMinSide = 5.0;  // decimated pixels
-  for (std::size_t c = 0; c < contours_.size(); ++c) {
-    const std::vector<cv::Point>& contour = contours_[c];
-    if (hierarchy_[c][3] >= 0 || contour.size() < 4) continue;  // a hole, or too small
-    const cv::Rect box = cv::boundingRect(contour);
-    if (box.width < kMinSide || box.height < kMinSide || box.width > w / 2 || box.height > h / 2) {
-      continue;
+  // Dark pixels exist only in tiles with contrast, so each 8-connected group of such tiles
+  // holds whole blobs: trace contours in each group's bounding box, not the whole frame.
+  tile_group_.assign(tiles, -1);
+  int groups = 0;
+  for (std::size_t seed = 0; seed < tiles; ++seed) {
+    if (tile_thr_[seed] == 0 || tile_group_[seed] >= 0) continue;
+    int x0 = tw, y0 = th, x1 = -1, y1 = -1;
+    tile_stack_.assign(1, static_cast<int>(seed));
+    tile_group_[seed] = groups;
+    while (!tile_stack_.empty()) {
+      const int t = tile_stack_.back();
+      tile_stack_.pop_back();
+      const int tx = t % tw, ty = t / tw;
+      x0 = std::min(x0, tx), x1 = std::max(x1, tx), y0 = std::min(y0, ty), y1 = std::max(y1, ty);
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = tx + dx, ny = ty + dy;
+          if (nx < 0 || ny < 0 || nx >= tw || ny >= th) continue;
+          const std::size_t n = static_cast<std::size_t>(ny) * tw + nx;
+          if (tile_thr_[n] != 0 && tile_group_[n] < 0) {
+            tile_group_[n] = groups;
+            tile_stack_.push_back(static_cast<int>(n));
+          }
+        }
+      }
     }
-    if (box.x <= 1 || box.y <= 1 || box.x + box.width >= w - 1 || box.y + box.height >= h - 1) {
-      continue;  // touches the border: the face is not wholly in view
+    const cv::Rect roi(x0 * kTile, y0 * kTile, std::min(w, (x1 + 1) * kTile) - x0 * kTile,
+                       std::min(h, (y1 + 1) * kTile) - y0 * kTile);
+    // Every blob at any depth (a ring sits inside the dark blob of its block's side faces and
+    // the table); only the outer boundaries of plausible ones are traced.
+    blob_finder_.find(binary_, roi);
+    for (const BlobFinder::Blob& blob : blob_finder_.blobs()) {
+      // The box of one group can overlap another's: take each blob in its own group only.
+      const std::size_t tile = static_cast<std::size_t>(blob.start.y / kTile) * tw + blob.start.x / kTile;
+      if (tile_group_[tile] != groups) continue;
+      const int bw = blob.x1 - blob.x0 + 1, bh = blob.y1 - blob.y0 + 1;
+      if (bw < kMinSide || bh < kMinSide || bw > w / 2 || bh > h / 2) continue;
+      if (blob.x0 <= 1 || blob.y0 <= 1 || blob.x1 >= w - 2 || blob.y1 >= h - 2) {
+        continue;  // touches the border: the face is not wholly in view
+      }
+      blob_finder_.trace(binary_, roi, blob, &boundary_);
+      add_candidate(boundary_, w, h);
     }
-    const double area = cv::contourArea(contour);
-    if (area < kMinSide * kMinSide) continue;
-    cv::approxPolyDP(contour, polygon_, 0.05 * cv::arcLength(contour, true), true);
-    if (polygon_.size() != 4 || !cv::isContourConvex(polygon_)) continue;
-    Candidate candidate;
-    double shortest = 1e9, longest = 0.0;
-    for (int k = 0; k < 4; ++k) {
-      // Contour points are centres of the outermost dark pixels.
-      candidate.corners[k] = {(polygon_[k].x + 0.5) * sx - 0.5, (polygon_[k].y + 0.5) * sy - 0.5};
-      const cv::Point side = polygon_[(k + 1) % 4] - polygon_[k];
-      const double length = std::hypot(side.x, side.y);
-      shortest = std::min(shortest, length);
-      longest = std::max(longest, length);
-    }
-    if (shortest < 0.25 * longest) continue;
-    // Clockwise in the image (y down) means a positive shoelace sum.
-    double twice_area = 0.0;
-    for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector2d& a = candidate.corners[k];
-      const Eigen::Vector2d& b = candidate.corners[(k + 1) % 4];
-      twice_area += a.x() * b.y() - b.x() * a.y();
-    }
-    if (twice_area < 0) std::swap(candidate.corners[1], candidate.corners[3]);
-    // The edge lies about half a decimated pixel outside the outermost dark pixels' centres:
-    // move each corner out along its diagonal accordingly.
-    const Eigen::Vector2d centre = 0.25 * (candidate.corners[0] + candidate.corners[1] +
-                                           candidate.corners[2] + candidate.corners[3]);
-    for (Eigen::Vector2d& corner : candidate.corners) {
-      corner += (corner - centre).normalized() * (0.7 * decimation_);
-    }
-    candidates_.push_back(candidate);
+    ++groups;
   }
   statistics_.candidates = static_cast<int>(candidates_.size());
   return !candidates_.empty();
 }
 
-void Detector::sample_bands(const Eigen::Matrix3d& label_to_pixel) {
+void Detector::add_candidate(const std::vector<cv::Point>& contour, int w, int h) {
+  if (contour.size() < 8 || cv::contourArea(contour) < kMinSide * kMinSide) return;
+  cv::approxPolyDP(contour, polygon_, 0.05 * cv::arcLength(contour, true), true);
+  if (polygon_.size() != 4 || !cv::isContourConvex(polygon_)) return;
+  const double sx = static_cast<double>(grey_.cols) / w, sy = static_cast<double>(grey_.rows) / h;
+  Candidate candidate;
+  double shortest = 1e9, longest = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    // Contour points are centres of the outermost dark pixels.
+    candidate.corners[k] = {(polygon_[k].x + 0.5) * sx - 0.5, (polygon_[k].y + 0.5) * sy - 0.5};
+    const cv::Point side = polygon_[(k + 1) % 4] - polygon_[k];
+    const double length = std::hypot(side.x, side.y);
+    shortest = std::min(shortest, length);
+    longest = std::max(longest, length);
+  }
+  if (shortest < 0.25 * longest) return;
+  // Clockwise in the image (y down) means a positive shoelace sum.
+  double twice_area = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d& a = candidate.corners[k];
+    const Eigen::Vector2d& b = candidate.corners[(k + 1) % 4];
+    twice_area += a.x() * b.y() - b.x() * a.y();
+  }
+  if (twice_area < 0) std::swap(candidate.corners[1], candidate.corners[3]);
+  // The edge lies about half a decimated pixel outside the outermost dark pixels' centres:
+  // move each corner out along its diagonal accordingly.
+  const Eigen::Vector2d centre = 0.25 * (candidate.corners[0] + candidate.corners[1] +
+                                         candidate.corners[2] + candidate.corners[3]);
+  for (Eigen::Vector2d& corner : candidate.corners) {
+    corner += (corner - centre).normalized() * (0.7 * decimation_);
+  }
+  candidates_.push_back(candidate);
+}
+
+void Detector::sample_bands(const Eigen::Matrix3d& label_to_pixel, int per_side) {
   ring_.clear();
   paper_.clear();
-  constexpr int n = 4 * kBandSamplesPerSide;
+  const int n = 4 * per_side;
   for (int i = 0; i < n; ++i) {
     const double s = (i + 0.5) * 4.0 / n;
     const Eigen::Vector2d r = apply(label_to_pixel, ring_point(kRingBand, s).x(), ring_point(kRingBand, s).y());
@@ -359,10 +510,17 @@ void Detector::sample_bands(const Eigen::Matrix3d& label_to_pixel) {
   paper_level_ = median_of(&sorted_);
 }
 
-bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, double search, int taps,
-                         double polarity, std::array<Eigen::Vector2d, 4>* normalized, double* rms) {
-  const int steps = std::min(static_cast<int>(2 * search / kStep) + 1, kMaxSteps);
-  const double reach = kStep * (steps - 1) / 2;
+bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, const EdgeSearch& search,
+                         std::array<Eigen::Vector2d, 4>* normalized, double* rms) {
+  const double step = search.step;
+  const int taps = search.taps;
+  const int max_points = search.points;
+  const float polarity = static_cast<float>(search.polarity);
+  // Lines are fitted in normalised coordinates (where the sides are straight despite the lens)
+  // or, for the rough first pass, in pixels; residuals are reported in pixels either way.
+  const double to_pixels = search.normalized ? camera_.fx() : 1.0;
+  const int steps = std::min(static_cast<int>(2 * search.reach / step) + 1, kMaxSteps);
+  const double reach = step * (steps - 1) / 2;
   const double contrast = paper_level_ - ink_level_;
   float profile[kMaxSteps], gradient[kMaxSteps];
   Line lines[4];
@@ -374,24 +532,44 @@ bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, double s
     if (!(length > 2.0)) return false;
     const Eigen::Vector2d t = (b - a) / length;
     const Eigen::Vector2d out(t.y(), -t.x());  // outward for a clockwise quadrilateral
-    const int count = std::clamp(static_cast<int>(length / 2), 8, 24);
+    const int count = std::clamp(static_cast<int>(length / 2), 6, max_points);
+    // Every sample of this side lies within `margin` of the side: if that box is inside the
+    // image, the samples need no clamping.
+    const double margin = reach + taps / 2 + 1.0;
+    const bool inside = std::min(a.x(), b.x()) - margin >= 0.0 && std::min(a.y(), b.y()) - margin >= 0.0 &&
+                        std::max(a.x(), b.x()) + margin < grey_.cols - 1 &&
+                        std::max(a.y(), b.y()) + margin < grey_.rows - 1;
+    const std::uint8_t* data = grey_.ptr<std::uint8_t>();
+    const std::size_t row_step = grey_.step[0];
+    const float tx = static_cast<float>(t.x()), ty = static_cast<float>(t.y());
+    const float ox = static_cast<float>(out.x() * step), oy = static_cast<float>(out.y() * step);
     edge_points_.clear();
     for (int j = 0; j < count; ++j) {
       const Eigen::Vector2d base = a + (b - a) * (0.1 + 0.8 * (j + 0.5) / count);
-      for (int i = 0; i < steps; ++i) {
-        const Eigen::Vector2d p = base + out * (-reach + kStep * i);
-        float sum = 0.0f;
-        for (int k = -(taps / 2); k <= taps / 2; ++k) {
-          sum += bilinear(grey_, p.x() + k * t.x(), p.y() + k * t.y());
+      const float x0 = static_cast<float>(base.x() - out.x() * reach);
+      const float y0 = static_cast<float>(base.y() - out.y() * reach);
+      const int half = taps / 2;
+      if (inside) {
+        for (int i = 0; i < steps; ++i) {
+          const float px = x0 + ox * i, py = y0 + oy * i;
+          float sum = 0.0f;
+          for (int k = -half; k <= half; ++k) sum += bilinear_inside(data, row_step, px + k * tx, py + k * ty);
+          profile[i] = sum;
         }
-        profile[i] = sum / static_cast<float>(taps);
+      } else {
+        for (int i = 0; i < steps; ++i) {
+          const float px = x0 + ox * i, py = y0 + oy * i;
+          float sum = 0.0f;
+          for (int k = -half; k <= half; ++k) sum += bilinear(grey_, px + k * tx, py + k * ty);
+          profile[i] = sum;
+        }
       }
       // The strongest step of the wanted polarity along the outward normal: rising for the
       // ring's outer edge (dark ring, light paper outside), falling for its inner edge.
       int best = -1;
-      float best_gradient = static_cast<float>(0.2 * contrast);
+      float best_gradient = static_cast<float>(0.2 * contrast * taps);  // profiles are sums
       for (int i = 1; i + 1 < steps; ++i) {
-        gradient[i] = static_cast<float>(polarity) * (profile[i + 1] - profile[i - 1]);
+        gradient[i] = polarity * (profile[i + 1] - profile[i - 1]);
         if (gradient[i] > best_gradient) {
           best_gradient = gradient[i];
           best = i;
@@ -401,7 +579,8 @@ bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, double s
       const double g0 = gradient[best - 1], g1 = gradient[best], g2 = gradient[best + 1];
       const double curvature = g0 - 2 * g1 + g2;
       const double offset = curvature < 0 ? std::clamp(0.5 * (g0 - g2) / curvature, -0.5, 0.5) : 0.0;
-      edge_points_.push_back(camera_.undistort(base + out * (-reach + kStep * (best + offset))));
+      const Eigen::Vector2d edge = base + out * (-reach + step * (best + offset));
+      edge_points_.push_back(search.normalized ? undistort(edge) : edge);
     }
     const auto needed = static_cast<std::size_t>(std::ceil(kMinEdgeFraction * count));
     if (edge_points_.size() < needed) return false;
@@ -409,7 +588,7 @@ bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, double s
     Line line = fit_line(edge_points_.data(), static_cast<int>(edge_points_.size()));
     residuals_.clear();
     for (const Eigen::Vector2d& p : edge_points_) {
-      residuals_.push_back(static_cast<float>(std::abs(line.n.dot(p) - line.c) * camera_.fx()));
+      residuals_.push_back(static_cast<float>(std::abs(line.n.dot(p) - line.c) * to_pixels));
     }
     sorted_ = residuals_;
     const double spread = std::max(0.25, 1.4826 * static_cast<double>(median_of(&sorted_)));
@@ -420,7 +599,7 @@ bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, double s
     if (kept < needed) return false;
     line = fit_line(edge_points_.data(), static_cast<int>(kept));
     for (std::size_t i = 0; i < kept; ++i) {
-      const double r = (line.n.dot(edge_points_[i]) - line.c) * camera_.fx();
+      const double r = (line.n.dot(edge_points_[i]) - line.c) * to_pixels;
       sum_sq += r * r;
     }
     total += static_cast<int>(kept);
@@ -445,9 +624,21 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   const std::array<Eigen::Vector2d, 4> model = square_corners(label::kRingOuter);
   Eigen::Matrix3d H;
   if (!homography_from_4(model, candidate.corners, &H)) return reject(candidate, Rejection::kEdges);
-  sample_bands(H);
+  sample_bands(H, 6);
   if (paper_level_ - ink_level_ < config_.min_contrast) {
     return reject(candidate, Rejection::kContrast);
+  }
+  // A face seen far more obliquely than max_view_angle (most side faces) is dropped before
+  // the costly stages, on a rough pose of the coarse corners (either planar branch).
+  {
+    std::array<Eigen::Vector2d, 4> rough;
+    for (int k = 0; k < 4; ++k) rough[k] = undistort(candidate.corners[k]);
+    const PlanarPose coarse = square_pose(rough, label::kRingOuter * config_.block_size, 1);
+    if (coarse.ok) {
+      const Eigen::Vector3d p = coarse.X_CameraModel.translation();
+      const double view = std::acos(std::clamp(-coarse.X_CameraModel.linear().col(2).dot(p) / p.norm(), -1.0, 1.0));
+      if (view > config_.max_view_angle + kObliqueSlack) return reject(candidate, Rejection::kOblique);
+    }
   }
 
   // Edges in two passes: a wide search around the coarse sides (whose corners may be a few
@@ -460,11 +651,12 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   const double wide = std::clamp(0.14 * side_px, 2.0 + decimation_, 10.0);
   std::array<Eigen::Vector2d, 4> normalized, pixels;
   double rms = 0.0;
-  if (!fit_sides(candidate.corners, wide, 1, +1.0, &normalized, &rms)) {
+  if (!fit_sides(candidate.corners, {wide, 1.0, 1, 6, +1.0, false}, &pixels, &rms)) {
     return reject(candidate, Rejection::kEdges);
   }
-  for (int k = 0; k < 4; ++k) pixels[k] = camera_.distort(normalized[k]);
-  if (!fit_sides(pixels, 2.0, 3, +1.0, &normalized, &rms)) return reject(candidate, Rejection::kEdges);
+  if (!fit_sides(pixels, {1.5, kStep, 3, 10, +1.0, true}, &normalized, &rms)) {
+    return reject(candidate, Rejection::kEdges);
+  }
   detection->edge_rms = rms;
   if (rms > kMaxEdgeRms) return reject(candidate, Rejection::kStraightness);
   for (int k = 0; k < 4; ++k) {
@@ -478,7 +670,7 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   // the way round, corners included. Anything over the label (a hand, a gripper finger,
   // another block) breaks this.
   if (!homography_from_4(model, pixels, &H)) return reject(candidate, Rejection::kEdges);
-  sample_bands(H);
+  sample_bands(H, kBandSamplesPerSide);
   const double ink = ink_level_, white = paper_level_;
   if (white - ink < config_.min_contrast) return reject(candidate, Rejection::kContrast);
   const double mid = 0.5 * (ink + white);
@@ -494,7 +686,7 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   const std::array<Eigen::Vector2d, 4> inner_model = square_corners(label::kRingInner);
   for (int k = 0; k < 4; ++k) inner_pixels[k] = apply(H, inner_model[k].x(), inner_model[k].y());
   double inner_rms = 0.0;
-  if (!fit_sides(inner_pixels, 1.5, 3, -1.0, &inner_normalized, &inner_rms)) {
+  if (!fit_sides(inner_pixels, {1.5, kStep, 3, 8, -1.0, true}, &inner_normalized, &inner_rms)) {
     return reject(candidate, Rejection::kEdges);
   }
   if (inner_rms > kMaxEdgeRms) return reject(candidate, Rejection::kStraightness);
@@ -504,22 +696,28 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
                                    (pixels[3] - pixels[2]).norm() + (pixels[0] - pixels[3]).norm());
   const double cell = label::kDecodeSpan / kGrid;
   const double cell_px = ring_side / label::kRingOuter * cell;
-  const int sub = std::clamp(static_cast<int>(std::ceil(cell_px / 1.5)), 1, 4);
-  const double scale = 1.0 / (white - ink);
-  for (int i = 0; i < kGrid; ++i) {
-    for (int j = 0; j < kGrid; ++j) {
-      double sum = 0.0;
-      for (int a = 0; a < sub; ++a) {
-        for (int b = 0; b < sub; ++b) {
-          const double u = -label::kDecodeSpan / 2 + (j + (b + 0.5) / sub) * cell;
-          const double v = label::kDecodeSpan / 2 - (i + (a + 0.5) / sub) * cell;
-          const Eigen::Vector2d p = apply(H, u, v);
-          sum += bilinear(grey_, p.x(), p.y());
-        }
-      }
-      cells_[i * kGrid + j] = static_cast<float>((white - sum / (sub * sub)) * scale);
+  const int sub = cell_px > 2.5 ? 2 : 1;
+  const float scale = static_cast<float>(1.0 / (white - ink));
+  const float step = static_cast<float>(cell / sub);
+  const float u0 = static_cast<float>(-label::kDecodeSpan / 2 + 0.5 * cell / sub);
+  const float v0 = static_cast<float>(label::kDecodeSpan / 2 - 0.5 * cell / sub);
+  const Eigen::Matrix3f Hf = H.cast<float>();
+  const int n = kGrid * sub;
+  std::fill(cells_.begin(), cells_.end(), 0.0f);
+  for (int i = 0; i < n; ++i) {
+    // Along a row of samples the homography's numerators and denominator are linear.
+    const float v = v0 - step * i;
+    float X = Hf(0, 0) * u0 + Hf(0, 1) * v + Hf(0, 2);
+    float Y = Hf(1, 0) * u0 + Hf(1, 1) * v + Hf(1, 2);
+    float Z = Hf(2, 0) * u0 + Hf(2, 1) * v + Hf(2, 2);
+    const float dX = Hf(0, 0) * step, dY = Hf(1, 0) * step, dZ = Hf(2, 0) * step;
+    float* row = cells_.data() + (i / sub) * kGrid;
+    for (int j = 0; j < n; ++j, X += dX, Y += dY, Z += dZ) {
+      row[j / sub] += bilinear(grey_, X / Z, Y / Z);
     }
   }
+  const float per_cell = 1.0f / static_cast<float>(sub * sub);
+  for (float& c : cells_) c = (static_cast<float>(white) - c * per_cell) * scale;
   int best_turn = 0;
   double best_score = 0.0;
   const Template* best = &templates_.front();
@@ -565,16 +763,46 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
     model_points[k] = outer_m[k];
     model_points[k + 4] = inner_m[k];
   }
-  const PlanarPose pose = planar_pose(model_points.data(), observed.data(), 8);
+  const PlanarPose pose = planar_pose(model_points.data(), observed.data(), 8, 3);
   if (!pose.ok) return reject(candidate, Rejection::kEdges);
-  const Eigen::Isometry3d& X = pose.X_CameraModel;
+  // The planar ambiguity: a small face seen obliquely can fit a tilt either way about the
+  // line of sight almost equally well. When the two branches disagree on where the block is,
+  // a known up direction settles it (a block resting on something has faces either level or
+  // upright); without one, say nothing rather than guess.
+  Eigen::Isometry3d X = pose.X_CameraModel;
+  Eigen::Isometry3d Y = pose.X_CameraModel_alternative;
+  double rms_chosen = pose.rms, rms_other = pose.rms_alternative;
+  const double half = config_.block_size / 2;
+  const double separation = ((X.translation() - X.linear().col(2) * half) -
+                             (Y.translation() - Y.linear().col(2) * half)).norm();
+  if (pose.rms > kAmbiguousRatio * pose.rms_alternative &&
+      separation > kAmbiguousSeparation * config_.block_size) {
+    if (up_Camera_ == nullptr) return reject(candidate, Rejection::kAmbiguous);
+    // How far each branch's face normal is from level or upright.
+    auto misalignment = [&](const Eigen::Isometry3d& T) {
+      const double c = std::min(1.0, std::abs(T.linear().col(2).dot(*up_Camera_)));
+      const double from_level = std::acos(c);
+      return std::min(from_level, M_PI / 2 - from_level);
+    };
+    const double a = misalignment(X), b = misalignment(Y);
+    if (std::min(a, b) > kRestingTolerance || std::abs(a - b) < kRestingTolerance) {
+      return reject(candidate, Rejection::kAmbiguous);
+    }
+    if (b < a) {
+      std::swap(X, Y);
+      std::swap(rms_chosen, rms_other);
+    }
+  }
   const Eigen::Vector3d p_face = X.translation();
   const Eigen::Vector3d normal = X.linear().col(2);
   const double cos_view = std::clamp(-normal.dot(p_face) / p_face.norm(), -1.0, 1.0);
   detection->view_angle = std::acos(cos_view);
   if (detection->view_angle > config_.max_view_angle) return reject(candidate, Rejection::kOblique);
   detection->X_CameraFace = X.matrix();
-  detection->p_CameraBlock = p_face - normal * (config_.block_size / 2);
+  detection->p_CameraBlock = p_face - normal * half;
+  detection->reprojection_rms = rms_chosen * camera_.fx();
+  detection->alternative_rms = rms_other * camera_.fx();
+  detection->p_CameraBlock_alternative = Y.translation() - Y.linear().col(2) * half;
   const Eigen::Vector3d e1 = X.linear().col(0), e2 = X.linear().col(1);
   const Eigen::Vector3d& edge = std::abs(e1.z()) <= std::abs(e2.z()) ? e1 : e2;
   const double angle = std::atan2(edge.y(), edge.x());
@@ -582,12 +810,21 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   return true;
 }
 
-std::vector<Detection> Detector::detect(const std::uint8_t* image, int channels) {
+std::vector<Detection> Detector::detect(const std::uint8_t* image, int channels,
+                                        const Eigen::Vector3d* up_Camera) {
   if (channels != 1 && channels != 3) {
     throw std::invalid_argument(
         "Detector.detect: image must have 1 (grey) or 3 (RGB) channels, got " +
         std::to_string(channels));
   }
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  if (up_Camera != nullptr) {
+    if (!up_Camera->allFinite() || up_Camera->norm() < 1e-9) {
+      throw std::invalid_argument("Detector.detect: up_Camera must be a finite, non-zero vector");
+    }
+    up = up_Camera->normalized();
+  }
+  up_Camera_ = up_Camera != nullptr ? &up : nullptr;
   statistics_.contrast_tiles = 0;
   statistics_.candidates = 0;
   statistics_.rejected.fill(0);
@@ -597,13 +834,11 @@ std::vector<Detection> Detector::detect(const std::uint8_t* image, int channels)
     // A header over the caller's pixels: read only, never written.
     grey_ = cv::Mat(h, w, CV_8UC1, const_cast<std::uint8_t*>(image));
   } else {
-    const cv::Mat rgb(h, w, CV_8UC3, const_cast<std::uint8_t*>(image));
-    cv::cvtColor(rgb, grey_buffer_, cv::COLOR_RGB2GRAY);
+    grey_buffer_.create(h, w, CV_8UC1);
+    kernels::rgb_to_grey(image, static_cast<std::size_t>(w) * h, grey_buffer_.ptr<std::uint8_t>());
     grey_ = grey_buffer_;
   }
-  if (decimation_ > 1) {
-    cv::resize(grey_, decimated_, cv::Size(w / decimation_, h / decimation_), 0, 0, cv::INTER_AREA);
-  }
+  if (decimation_ > 1) decimate(grey_, decimation_, &decimated_);
   found_.clear();
   if (find_candidates()) {
     for (const Candidate& candidate : candidates_) {
@@ -634,6 +869,7 @@ std::vector<Detection> Detector::detect(const std::uint8_t* image, int channels)
     }
   }
   grey_ = cv::Mat();  // drop the view of the caller's buffer
+  up_Camera_ = nullptr;
   return kept;
 }
 

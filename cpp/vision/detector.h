@@ -24,8 +24,9 @@
 //     quarter turn orders the corners.
 //  5. Pose: the ring's square pose (square_pose.h) from its undistorted corners. The block's
 //     centre is the face centre pushed half a block along the face's inward normal. Faces seen
-//     at more than max_view_angle are dropped, and faces giving the same block centre (a top
-//     and a side face of one block) are merged into the most frontal one.
+//     at more than max_view_angle are dropped, and so are faces whose tilt the image cannot
+//     settle (both branches of the planar ambiguity fit, and they place the block apart).
+//     Faces of one block (a top and a side face) are merged into the most frontal one.
 
 #include <Eigen/Core>
 
@@ -35,6 +36,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "vision/blobs.h"
 #include "vision/camera.h"
 
 namespace cogbaxter::vision {
@@ -83,6 +85,13 @@ struct Detection {
   double view_angle = 0.0;
   /// Root-mean-square distance of the edge points from their fitted lines, pixels.
   double edge_rms = 0.0;
+  /// Reprojection error of the ring's corners under the pose, pixels (RMS).
+  double reprojection_rms = 0.0;
+  /// The same under the other branch of the planar ambiguity (a face tilted the other way
+  /// about the line of sight); close to reprojection_rms means the tilt is uncertain.
+  double alternative_rms = 0.0;
+  /// The block centre the other branch would give.
+  Eigen::Vector3d p_CameraBlock_alternative = Eigen::Vector3d::Zero();
 };
 
 /// Why a candidate quadrilateral was not reported.
@@ -93,8 +102,9 @@ enum class Rejection : int {
   kOccluded = 3,      ///< ring or paper interrupted: something covers part of the label
   kOblique = 4,       ///< seen at more than max_view_angle
   kMerged = 5,        ///< a second face of a block already reported
+  kAmbiguous = 6,     ///< the face's tilt (and so the block centre) is not determined
 };
-constexpr int kRejectionCount = 6;
+constexpr int kRejectionCount = 7;
 
 /// What happened to the candidates of the last frame, for diagnosis and benchmarks.
 struct DetectorStatistics {
@@ -123,8 +133,15 @@ class Detector {
   /// Detects the blocks in `image`: camera().height() x camera().width() pixels of 1 (grey)
   /// or 3 (RGB, converted with the BT.601 weights) interleaved bytes, row-major. The image is
   /// only read, and not referenced after the call.
-  /// @throws std::invalid_argument if channels is not 1 or 3.
-  std::vector<Detection> detect(const std::uint8_t* image, int channels);
+  ///
+  /// `up_Camera`, if given, is the world's up direction in the camera frame (from the arm's
+  /// kinematics). Blocks resting on a table or on each other have faces that are level or
+  /// upright, which settles the planar ambiguity of small, oblique faces; without it such
+  /// faces are rejected as ambiguous.
+  /// @throws std::invalid_argument if channels is not 1 or 3, or up_Camera is zero or not
+  ///         finite.
+  std::vector<Detection> detect(const std::uint8_t* image, int channels,
+                                const Eigen::Vector3d* up_Camera = nullptr);
 
  private:
   static constexpr int kMaxSteps = 48;  // edge search samples along a normal
@@ -138,17 +155,29 @@ class Detector {
     std::vector<float> rival_similarity;   // alphabet glyphs: similarity to each rival
   };
 
+  // How one pass of fit_sides looks for an edge.
+  struct EdgeSearch {
+    double reach;     // pixels either side of the given side
+    double step;      // between samples along the normal, pixels
+    int taps;         // samples averaged along the side at each step (1 or 3)
+    int points;       // at most this many edge points per side
+    double polarity;  // +1: the step rises outwards (outer edge), -1: falls (inner edge)
+    bool normalized;  // fit in normalised coordinates (else pixels, and return pixels)
+  };
+
   bool find_candidates();
-  // Samples the ring and the paper on both sides of it through a label-to-pixel homography;
-  // sets ink_level_ and paper_level_ (medians).
-  void sample_bands(const Eigen::Matrix3d& label_to_pixel);
-  // Locates an edge of the ring along each side of the quadrilateral `corners` (pixels),
-  // searching `search` pixels either side and averaging `taps` samples along the side, for
-  // steps that rise (polarity +1) or fall (-1) outwards; returns the corners (intersections of
-  // the fitted lines) in normalised coordinates and the RMS distance of the edge points from
-  // their lines, pixels.
-  bool fit_sides(const std::array<Eigen::Vector2d, 4>& corners, double search, int taps,
-                 double polarity, std::array<Eigen::Vector2d, 4>* normalized, double* rms);
+  // Keeps a dark blob's outer boundary (decimated pixels) if it is a plausible ring.
+  void add_candidate(const std::vector<cv::Point>& contour, int w, int h);
+  // Normalised coordinates of a pixel, from the table when the camera has distortion.
+  Eigen::Vector2d undistort(const Eigen::Vector2d& pixel) const;
+  // Samples the ring and the paper on both sides of it through a label-to-pixel homography,
+  // per_side points on each side of each band; sets ink_level_ and paper_level_ (medians).
+  void sample_bands(const Eigen::Matrix3d& label_to_pixel, int per_side);
+  // Locates an edge of the ring along each side of the quadrilateral `corners` (pixels) as
+  // `search` says; returns the corners (intersections of the fitted lines) in normalised
+  // coordinates (or pixels) and the RMS distance of the edge points from their lines, pixels.
+  bool fit_sides(const std::array<Eigen::Vector2d, 4>& corners, const EdgeSearch& search,
+                 std::array<Eigen::Vector2d, 4>* normalized, double* rms);
   bool refine(const Candidate& candidate, Detection* detection);
   bool reject(const Candidate& candidate, Rejection why);
 
@@ -157,21 +186,25 @@ class Detector {
   int decimation_;
   std::vector<Template> templates_;  // the alphabet
   std::vector<Template> rivals_;     // every other printable glyph that can be told apart
-  float log_table_[256];             // log(v + offset) for the candidate thresholds
   // Workspace, reused across frames (vectors keep their capacity).
   cv::Mat grey_;         // the frame as grey: a view of the input, or grey_buffer_
   cv::Mat grey_buffer_;  // colour frames converted
   cv::Mat decimated_;
   cv::Mat binary_;
-  std::vector<std::uint8_t> tile_min_, tile_max_, tile_thr_;
-  std::vector<std::vector<cv::Point>> contours_;
-  std::vector<cv::Vec4i> hierarchy_;
+  std::vector<std::uint8_t> tile_min_, tile_max_, tile_thr_, column_min_, column_max_;
+  std::vector<std::uint8_t> spread_min_, spread_max_;
+  std::vector<int> tile_group_, tile_stack_;
+  std::vector<double> undistorted_;  // normalised x, y on a grid of pixels (distortion only)
+  int undistort_columns_ = 0, undistort_rows_ = 0;
+  BlobFinder blob_finder_;
+  std::vector<cv::Point> boundary_;
   std::vector<cv::Point> polygon_;
   std::vector<Candidate> candidates_;
   std::vector<Detection> found_;
   std::vector<float> cells_, ring_, paper_, residuals_, sorted_;
   std::vector<Eigen::Vector2d> edge_points_;
   double ink_level_ = 0.0, paper_level_ = 0.0;
+  const Eigen::Vector3d* up_Camera_ = nullptr;  // during detect(): the caller's up, if any
   DetectorStatistics statistics_;
 };
 

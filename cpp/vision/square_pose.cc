@@ -118,8 +118,10 @@ bool homography_from_4(const std::array<Eigen::Vector2d, 4>& model,
     b(2 * i) = qx;
     b(2 * i + 1) = qy;
   }
-  const Eigen::FullPivLU<Eigen::Matrix<double, 8, 8>> lu(A);
-  if (lu.rank() < 8) return false;
+  // Partial pivoting is enough for Hartley-normalised points; degenerate configurations show
+  // as a (near) singular system, caught by the determinant.
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 8, 8>> lu(A);
+  if (!(std::abs(lu.determinant()) > 1e-12)) return false;
   const Eigen::Matrix<double, 8, 1> h = lu.solve(b);
   Eigen::Matrix3d Hn;
   Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
@@ -200,6 +202,7 @@ PlanarPose planar_pose(const Eigen::Vector2d* model, const Eigen::Vector2d* imag
   result.X_CameraModel = candidates[best];
   result.rms = best == 0 ? rms0 : rms1;
   result.rms_alternative = best == 0 ? rms1 : rms0;
+  result.X_CameraModel_alternative = candidates[1 - best];
   result.ok = std::isfinite(result.rms);
   return result;
 }

@@ -38,6 +38,8 @@ struct PlanarPose {
   /// The same for the other (rejected) branch of the planar ambiguity; a ratio close to 1
   /// means the tilt of the plane is poorly determined.
   double rms_alternative = 0.0;
+  /// The rejected branch's pose.
+  Eigen::Isometry3d X_CameraModel_alternative = Eigen::Isometry3d::Identity();
   bool ok = false;
 };
 

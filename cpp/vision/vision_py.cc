@@ -100,20 +100,28 @@ std::vector<std::int32_t> alphabet_from(const std::string& letters) {
   return out;
 }
 
-py::tuple detect(Detector& detector, py::handle image_obj) {
+py::tuple detect(Detector& detector, py::handle image_obj, py::handle up_obj) {
   const auto image = np::as_array<std::uint8_t>(image_obj, "image");
   const CameraModel& camera = detector.camera();
   const int channels = np::require_image(image, "image", camera.height(), camera.width(), {1, 3});
+  Eigen::Vector3d up;
+  const Eigen::Vector3d* up_Camera = nullptr;
+  if (!up_obj.is_none()) {
+    const auto a = np::checked_array<double>(up_obj, "up_Camera", {3});
+    up = Eigen::Vector3d(a.data()[0], a.data()[1], a.data()[2]);
+    up_Camera = &up;
+  }
   std::vector<Detection> found;
   {
     py::gil_scoped_release release;
-    found = detector.detect(image.data(), channels);
+    found = detector.detect(image.data(), channels, up_Camera);
   }
   const auto m = static_cast<py::ssize_t>(found.size());
   Array<std::int32_t> code({m}), best({m});
   Array<double> score({m}), corners({m, py::ssize_t{4}, py::ssize_t{2}});
   Array<double> X({m, py::ssize_t{4}, py::ssize_t{4}}), p({m, py::ssize_t{3}});
-  Array<double> yaw({m}), view({m}), rms({m});
+  Array<double> yaw({m}), view({m}), rms({m}), reprojection({m}), alternative({m});
+  Array<double> p_alt({m, py::ssize_t{3}});
   for (py::ssize_t i = 0; i < m; ++i) {
     const Detection& d = found[static_cast<std::size_t>(i)];
     code.mutable_at(i) = d.code_point;
@@ -130,8 +138,12 @@ py::tuple detect(Detector& detector, py::handle image_obj) {
     yaw.mutable_at(i) = d.yaw;
     view.mutable_at(i) = d.view_angle;
     rms.mutable_at(i) = d.edge_rms;
+    reprojection.mutable_at(i) = d.reprojection_rms;
+    alternative.mutable_at(i) = d.alternative_rms;
+    for (int k = 0; k < 3; ++k) p_alt.mutable_at(i, k) = d.p_CameraBlock_alternative[k];
   }
-  return py::make_tuple(code, best, score, corners, X, p, yaw, view, rms);
+  return py::make_tuple(code, best, score, corners, X, p, yaw, view, rms, reprojection, alternative,
+                        p_alt);
 }
 
 }  // namespace
@@ -336,8 +348,8 @@ void register_vision(py::module_& m) {
       .def(
           "statistics",
           [](const Detector& d) {
-            static const char* const kNames[] = {"contrast", "edges", "straightness",
-                                                 "occluded", "oblique", "merged"};
+            static const char* const kNames[] = {"contrast", "edges",  "straightness", "occluded",
+                                                 "oblique",  "merged", "ambiguous"};
             const cogbaxter::vision::DetectorStatistics& s = d.statistics();
             py::dict counts;
             counts["contrast_tiles"] = s.contrast_tiles;
@@ -351,9 +363,10 @@ void register_vision(py::module_& m) {
           },
           "Counts of the last frame's candidates by fate, and each rejected candidate as "
           "(reason, x, y) with (x, y) its centre in pixels.")
-      .def("detect", &detect, py::arg("image"),
+      .def("detect", &detect, py::arg("image"), py::arg("up_Camera") = py::none(),
            "Detects blocks; returns arrays (code_point, best_code_point, score, corners (m,4,2), "
-           "X_CameraFace (m,4,4), p_CameraBlock (m,3), yaw, view_angle, edge_rms).");
+           "X_CameraFace (m,4,4), p_CameraBlock (m,3), yaw, view_angle, edge_rms, reprojection_rms, "
+           "alternative_rms, p_CameraBlock_alternative (m,3)).");
 
   m.def(
       "glyph_supported",

@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from cogbaxter._core import vision as _vision
 from cogbaxter.vision.camera import CameraModel
@@ -40,6 +40,11 @@ class Detection:
         yaw: block yaw about the optical axis modulo 90 degrees, radians in [-pi/4, pi/4).
         view_angle: angle between the face normal and the line of sight, radians.
         edge_rms: RMS distance of the ring's edge points from straight lines, pixels.
+        reprojection_rms: RMS reprojection error of the ring's corners under the pose, pixels.
+        alternative_rms: the same under the other branch of the planar ambiguity (the face
+            tilted the other way about the line of sight); near reprojection_rms, the tilt,
+            and so the block centre, is uncertain.
+        p_CameraBlock_alternative: (3,) the block centre under that other branch.
     """
 
     letter: str | None
@@ -51,6 +56,9 @@ class Detection:
     yaw: float
     view_angle: float
     edge_rms: float
+    reprojection_rms: float
+    alternative_rms: float
+    p_CameraBlock_alternative: NDArray[np.float64]
 
     @property
     def unknown(self) -> bool:
@@ -117,26 +125,35 @@ class Detector:
 
         Returns:
             Counts (``contrast_tiles``, ``candidates``, then rejections by reason:
-            ``contrast``, ``edges``, ``straightness``, ``occluded``, ``oblique``, ``merged``)
+            ``contrast``, ``edges``, ``straightness``, ``occluded``, ``oblique``, ``merged``,
+            ``ambiguous``)
             and each rejected candidate as ``(reason, x, y)``, its centre in pixels.
         """
         counts, rejections = self._core.statistics()
         return dict(counts), [(str(r), float(x), float(y)) for r, x, y in rejections]
 
-    def detect(self, image: NDArray[np.uint8]) -> list[Detection]:
+    def detect(
+        self, image: NDArray[np.uint8], up_Camera: ArrayLike | None = None
+    ) -> list[Detection]:
         """Every block whose label is wholly visible in ``image``.
 
         Args:
             image: (h, w) grey or (h, w, 3) RGB uint8, C-contiguous, the camera's size.
+            up_Camera: the world's up direction in the camera frame, if known (from the
+                arm's kinematics). Blocks resting flat have level or upright faces, which
+                settles the tilt of small, oblique faces; without it those are not reported.
 
         Returns:
             One detection per block, most frontal face first; empty if none is seen.
 
         Raises:
             TypeError: if ``image`` is not uint8.
-            ValueError: if it is not C-contiguous or its shape does not match the camera.
+            ValueError: if it is not C-contiguous, its shape does not match the camera, or
+                up_Camera is not a finite, non-zero 3-vector.
         """
-        code, best, score, corners, X, p, yaw, view, rms = self._core.detect(image)
+        code, best, score, corners, X, p, yaw, view, rms, rep, alt, p_alt = self._core.detect(
+            image, up_Camera
+        )
         return [
             Detection(
                 chr(code[i]) if code[i] else None,
@@ -148,6 +165,9 @@ class Detector:
                 float(yaw[i]),
                 float(view[i]),
                 float(rms[i]),
+                float(rep[i]),
+                float(alt[i]),
+                p_alt[i],
             )
             for i in range(len(code))
         ]
