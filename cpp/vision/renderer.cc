@@ -282,13 +282,7 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
       };
 
       const std::int32_t glyph = scene.glyphs[kFacesPerBox * i + f];
-      if (kind == BoxKind::kBlock && glyph != 0) {
-        if (!atlas.contains(glyph)) {
-          throw std::invalid_argument(
-              "glyphs[" + std::to_string(i) + ", " + std::to_string(f) + "] = " +
-              std::to_string(glyph) + " (" + GlyphAtlas::name(glyph) +
-              ") cannot be printed: labels use printable ASCII ('!' to '~')");
-        }
+      if (kind == BoxKind::kBlock && glyph != 0) {  // checked printable by render()
         const double unit = std::min(extent_r, extent_u);
         face.shading = Shading::kLabel;
         set_uv(right, unit, 0.0, face.forms.U);
@@ -444,6 +438,20 @@ void Renderer::render(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& 
   validate_rigid(X_row.data(), "X_WorldCamera");
   validate_scene(scene);
   validate_options(options);
+  // Every block glyph, seen or not, so that a bad scene fails whatever the viewpoint.
+  const GlyphAtlas& atlas = GlyphAtlas::printable_ascii();
+  for (std::size_t i = 0; i < scene.count; ++i) {
+    if (static_cast<BoxKind>(scene.kind[i]) != BoxKind::kBlock) continue;
+    for (int f = 0; f < kFacesPerBox; ++f) {
+      const std::int32_t glyph = scene.glyphs[kFacesPerBox * i + f];
+      if (glyph != 0 && !atlas.contains(glyph)) {
+        throw std::invalid_argument(
+            "glyphs[" + std::to_string(i) + ", " + std::to_string(f) + "] = " +
+            std::to_string(glyph) + " (" + GlyphAtlas::name(glyph) +
+            ") cannot be printed: labels use printable ASCII ('!' to '~')");
+      }
+    }
+  }
   setup_faces(X_WorldCamera, scene, options);
   rendered_ = true;
   if (channels_ == 3) {

@@ -12,3 +12,8 @@ function(cogbaxter_add_gtest module)
   target_compile_definitions(${target} PRIVATE COGBAXTER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${target} TEST_PREFIX "${module}." DISCOVERY_TIMEOUT 30)
 endfunction()
+
+cogbaxter_add_gtest(vision
+  SOURCES vision/test_camera.cc vision/test_square_pose.cc vision/test_renderer.cc
+          vision/test_detector.cc
+  LIBS cogbaxter_vision)

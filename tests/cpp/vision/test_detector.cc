@@ -1,0 +1,173 @@
+// The detector's geometry on rendered frames (corner order, pose of a known block, yaw
+// convention) and its building blocks: blob tracing, the glyph atlas, the noise pool.
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include "scene_fixture.h"
+#include "vision/blobs.h"
+#include "vision/detector.h"
+#include "vision/glyph_atlas.h"
+#include "vision/label.h"
+#include "vision/renderer.h"
+#include "vision/sensor_noise.h"
+
+namespace cogbaxter::vision {
+namespace {
+
+using testing::look_at;
+using testing::OwnedScene;
+
+struct Frame {
+  CameraModel camera = CameraModel::baxter_hand(640, 400);
+  Eigen::Matrix4d X_WC = look_at({0.0, 0.0, 0.35}, {0.0, 0.0, 0.0});
+  std::vector<std::uint8_t> image = std::vector<std::uint8_t>(640 * 400);
+
+  void render(const OwnedScene& scene, double noise = 2.0) {
+    Renderer renderer(camera);
+    RenderOptions options;
+    options.noise_sigma = noise;
+    options.seed = 9;
+    renderer.render(X_WC, scene.view(), options, image.data());
+  }
+  Eigen::Vector3d in_camera(const Eigen::Vector3d& p_World) const {
+    return (X_WC.inverse() * p_World.homogeneous()).head<3>();
+  }
+};
+
+TEST(Detector, PoseOfAKnownBlock) {
+  OwnedScene scene;
+  scene.add(OwnedScene::at({0.0, 0.0, -0.03}), {0.6, 0.6, 0.01}, {180, 140, 100}, BoxKind::kTable);
+  const Eigen::Vector3d centre(0.04, -0.03, 0.0);
+  scene.add_block('B', centre, 0.3);
+  Frame frame;
+  frame.render(scene);
+  Detector detector(frame.camera);
+  const std::vector<Detection> found = detector.detect(frame.image.data(), 1);
+  ASSERT_EQ(found.size(), 1u);
+  const Detection& d = found[0];
+  EXPECT_EQ(d.code_point, 'B');
+  EXPECT_GT(d.score, 0.9);
+  EXPECT_LT((d.p_CameraBlock - frame.in_camera(centre)).norm(), 0.002);
+  // The camera looks straight down with image up along world +x; the block is turned 0.3 rad
+  // about world z (up), i.e. about the camera's -z: its edges appear at -0.3 rad mod 90 deg.
+  EXPECT_NEAR(d.yaw, -0.3, 0.01);
+  EXPECT_LT(d.view_angle, 0.2);
+}
+
+TEST(Detector, CornersStartAtTheGlyphsTopLeftAndRunClockwise) {
+  // An L on the top face: the glyph stands along world +y. Its top-left ring corner is at
+  // (-x, +y) of the face; whatever the block's yaw, corners[0] must be that corner.
+  for (double yaw : {0.0, 0.7, 1.6, 2.5, -2.2}) {
+    OwnedScene scene;
+    scene.add(OwnedScene::at({0.0, 0.0, -0.03}), {0.6, 0.6, 0.01}, {180, 140, 100}, BoxKind::kTable);
+    scene.add_block('L', {0.0, 0.0, 0.0}, yaw);
+    Frame frame;
+    frame.render(scene);
+    Detector detector(frame.camera);
+    const std::vector<Detection> found = detector.detect(frame.image.data(), 1);
+    ASSERT_EQ(found.size(), 1u) << yaw;
+    const double h = label::kRingOuter * 0.05 / 2;
+    const Eigen::Vector2d local[4] = {{-h, h}, {h, h}, {h, -h}, {-h, -h}};
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d p_World =
+          OwnedScene::at({0.0, 0.0, 0.025}, yaw) * Eigen::Vector3d(local[k].x(), local[k].y(), 0.0);
+      Eigen::Vector2d expected;
+      ASSERT_TRUE(frame.camera.project(frame.in_camera(p_World), &expected));
+      EXPECT_LT((found[0].corners[k] - expected).norm(), 0.5) << "yaw " << yaw << " corner " << k;
+    }
+  }
+}
+
+TEST(Detector, EmptyFrameReturnsNothing) {
+  OwnedScene scene;
+  scene.add(OwnedScene::at({0.0, 0.0, -0.03}), {0.8, 0.8, 0.01}, {180, 140, 100}, BoxKind::kTable);
+  Frame frame;
+  frame.render(scene, 6.0);
+  Detector detector(frame.camera);
+  EXPECT_TRUE(detector.detect(frame.image.data(), 1).empty());
+  EXPECT_EQ(detector.statistics().candidates, 0);
+}
+
+TEST(Detector, AlphabetChecks) {
+  const CameraModel camera = CameraModel::baxter_hand();
+  DetectorConfig config;
+  config.alphabet = {'6', '9'};  // a half turn apart
+  EXPECT_THROW(Detector(camera, config), std::invalid_argument);
+  config.alphabet = {'A', 'A'};
+  EXPECT_THROW(Detector(camera, config), std::invalid_argument);
+  config.alphabet = {0x00E9};
+  EXPECT_THROW(Detector(camera, config), std::invalid_argument);
+  config.alphabet = {};
+  EXPECT_THROW(Detector(camera, config), std::invalid_argument);
+  config.alphabet = {'A'};
+  config.block_size = -0.05;
+  EXPECT_THROW(Detector(camera, config), std::invalid_argument);
+}
+
+TEST(BlobFinder, TracesTheSameOuterBoundaryAsOpenCV) {
+  cv::Mat image(60, 80, CV_8UC1, cv::Scalar(0));
+  cv::rectangle(image, cv::Rect(10, 8, 30, 25), cv::Scalar(255), 4);  // a ring
+  cv::circle(image, cv::Point(60, 40), 9, cv::Scalar(255), -1);        // a disc
+  image.at<std::uint8_t>(50, 5) = 255;                                 // a speck
+  BlobFinder finder;
+  const cv::Rect all(0, 0, 80, 60);
+  finder.find(image, all);
+  ASSERT_EQ(finder.blobs().size(), 3u);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(image.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  for (const BlobFinder::Blob& blob : finder.blobs()) {
+    std::vector<cv::Point> boundary;
+    finder.trace(image, all, blob, &boundary);
+    const auto match = std::find_if(contours.begin(), contours.end(), [&](const auto& c) {
+      return std::find(c.begin(), c.end(), blob.start) != c.end();
+    });
+    ASSERT_NE(match, contours.end());
+    std::vector<cv::Point> a = boundary, b = *match;
+    auto less = [](const cv::Point& p, const cv::Point& q) { return p.y != q.y ? p.y < q.y : p.x < q.x; };
+    std::sort(a.begin(), a.end(), less);
+    std::sort(b.begin(), b.end(), less);
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+    b.erase(std::unique(b.begin(), b.end()), b.end());
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(blob.area, cv::countNonZero(image(cv::Rect(blob.x0, blob.y0, blob.x1 - blob.x0 + 1,
+                                                          blob.y1 - blob.y0 + 1))));
+  }
+}
+
+TEST(GlyphAtlas, PrintsAsciiAndRefusesTheRest) {
+  const GlyphAtlas& atlas = GlyphAtlas::printable_ascii();
+  EXPECT_TRUE(atlas.contains('A'));
+  EXPECT_TRUE(atlas.contains('~'));
+  EXPECT_FALSE(atlas.contains(' '));
+  EXPECT_THROW(GlyphAtlas({'A', 0x263A}), std::invalid_argument);
+  // The glyph fills its box: some ink reaches the outer rows or columns, and there is ink.
+  const std::vector<float> cells = atlas.cells('O', 16, 1.0);
+  const float ink = std::accumulate(cells.begin(), cells.end(), 0.0f);
+  EXPECT_GT(ink, 20.0f);
+  EXPECT_GT(*std::max_element(cells.begin(), cells.begin() + 16), 0.2f);
+}
+
+TEST(NoisePool, IsStandardNormal) {
+  const NoisePool& pool = NoisePool::instance();
+  double sum = 0.0, sum_sq = 0.0, fourth = 0.0;
+  for (std::size_t i = 0; i < NoisePool::kSize; ++i) {
+    const double z = pool.data()[i] / 16.0;
+    sum += z;
+    sum_sq += z * z;
+    fourth += z * z * z * z;
+  }
+  const double n = static_cast<double>(NoisePool::kSize);
+  EXPECT_NEAR(sum / n, 0.0, 1e-3);
+  EXPECT_NEAR(sum_sq / n, 1.0, 0.01);
+  EXPECT_NEAR(fourth / n, 3.0, 0.05);  // Gaussian kurtosis
+}
+
+}  // namespace
+}  // namespace cogbaxter::vision
