@@ -198,9 +198,10 @@ def blocks_scene(camera: vision.CameraModel) -> tuple[vision.BoxScene, np.ndarra
             letter, vision.pose_xyz_yaw((0.62, -0.12, top + z * BLOCK), rng.uniform(-1, 1))
         )
     X_WC = vision.look_at((0.72, 0.0, top + 0.4), (0.74, 0.0, top), up=(1.0, 0.0, 0.0))
+    # The gripper's fingers reach into the top of the view.
     for x in (-0.035, 0.035):
         X_CF = np.eye(4)
-        X_CF[:3, 3] = (x, -0.09, 0.07)
+        X_CF[:3, 3] = (x, -0.055, 0.08)
         builder.add_box(X_WC @ X_CF, (0.012, 0.02, 0.1), (110, 112, 118), vision.BoxKind.ROBOT)
     return builder.build(), X_WC
 

@@ -1,6 +1,7 @@
 #include "vision/raster_kernels.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "vision/label.h"
 
@@ -15,8 +16,8 @@
 namespace cogbaxter::vision::kernels {
 
 COGBAXTER_KERNEL
-void depth_span(float* __restrict depth, std::int32_t* __restrict ids, int begin, int end,
-                float a, float base, std::int32_t id) {
+void depth_span(float* __restrict depth, FaceId* __restrict ids, int begin, int end, float a,
+                float base, FaceId id) {
   for (int x = begin; x < end; ++x) {
     const float iz = a * static_cast<float>(x) + base;
     const bool nearer = iz > depth[x];
@@ -101,16 +102,16 @@ void shade_texels(const std::uint8_t* __restrict texture, const std::int32_t* __
   }
 }
 
-COGBAXTER_KERNEL
-int run_length(const std::int32_t* __restrict ids, int n) {
-  const std::int32_t id = ids[0];
+int run_length(const FaceId* __restrict ids, int n) {
+  const FaceId id = ids[0];
+  // Sixteen ids (four 64-bit words) compared at a time: XOR with the id repeated, OR together.
+  const std::uint64_t pattern = 0x0001000100010001ull * id;
   int end = 1;
-  // Blocks of 8 compared at once (no early exit inside a block, so it vectorises).
-  while (end + 8 <= n) {
-    int differ = 0;
-    for (int j = 0; j < 8; ++j) differ |= ids[end + j] ^ id;
-    if (differ != 0) break;
-    end += 8;
+  while (end + 16 <= n) {
+    std::uint64_t w[4];
+    std::memcpy(w, ids + end, sizeof w);
+    if (((w[0] ^ pattern) | (w[1] ^ pattern) | (w[2] ^ pattern) | (w[3] ^ pattern)) != 0) break;
+    end += 16;
   }
   while (end < n && ids[end] == id) ++end;
   return end;
@@ -125,10 +126,5 @@ void add_noise(std::uint8_t* __restrict data, const std::int8_t* __restrict nois
   }
 }
 
-COGBAXTER_KERNEL
-void gather_ids(const std::int32_t* __restrict ideal, const std::int32_t* __restrict gather, int n,
-                std::int32_t* __restrict ids) {
-  for (int k = 0; k < n; ++k) ids[k] = ideal[gather[k]];
-}
 
 }  // namespace cogbaxter::vision::kernels

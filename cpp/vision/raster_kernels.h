@@ -13,10 +13,13 @@ struct FaceForms {
   float U[3], V[3], W[3];
 };
 
+/// Face ids in the renderer's buffers; kNoFace where nothing was drawn.
+using FaceId = std::uint16_t;
+constexpr FaceId kNoFace = 0xFFFF;
+
 /// Depth test of one span: for x in [begin, end), iz = a x + base; where iz > depth[x], write
 /// iz and id.
-void depth_span(float* depth, std::int32_t* ids, int begin, int end, float a, float base,
-                std::int32_t id);
+void depth_span(float* depth, FaceId* ids, int begin, int end, float a, float base, FaceId id);
 
 /// u and v of n pixels with rays (rx[k], ry[k]).
 void face_uv(const FaceForms& forms, const float* rx, const float* ry, int n, float* u, float* v);
@@ -43,13 +46,10 @@ void shade_texels(const std::uint8_t* texture, const std::int32_t* index, int n,
                   int channels, std::uint8_t* out);
 
 /// The length of the run of equal values starting at ids[0] (at least 1, at most n).
-int run_length(const std::int32_t* ids, int n);
+int run_length(const FaceId* ids, int n);
 
 /// data[k] += noise[k] * scale / 256, rounded and saturated. With noise[k] = 16 z (z a
 /// standard-normal sample) and scale = 16 sigma, that adds z sigma grey levels.
 void add_noise(std::uint8_t* data, const std::int8_t* noise, int n, std::int32_t scale);
-
-/// ids[k] = ideal[gather[k]].
-void gather_ids(const std::int32_t* ideal, const std::int32_t* gather, int n, std::int32_t* ids);
 
 }  // namespace cogbaxter::vision::kernels

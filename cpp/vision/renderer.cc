@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -138,10 +139,22 @@ Renderer::Renderer(const CameraModel& camera, bool color)
       const long gy = std::lround(fy * ray_y_[i] + ideal_cy_);
       gather_[i] = static_cast<std::int32_t>(gy * ideal_width_ + gx);
     }
+    for (int y = 0; y < height_; ++y) {
+      gather_row_start_.push_back(static_cast<std::int32_t>(gather_runs_.size()));
+      const std::int32_t* row = gather_.data() + static_cast<std::size_t>(y) * width_;
+      for (int x = 0; x < width_; ++x) {
+        if (x > 0 && row[x] == row[x - 1] + 1) {
+          ++gather_runs_.back().length;
+        } else {
+          gather_runs_.push_back({x, row[x], 1});
+        }
+      }
+    }
+    gather_row_start_.push_back(static_cast<std::int32_t>(gather_runs_.size()));
   }
   const std::size_t ideal = static_cast<std::size_t>(ideal_width_) * ideal_height_;
   depth_.assign(ideal, 0.0f);
-  ids_.assign(ideal, -1);
+  ids_.assign(ideal, kernels::kNoFace);
   row_ids_.resize(width_);
   row_y_.resize(width_);
   row_u_.resize(width_);
@@ -152,7 +165,7 @@ Renderer::Renderer(const CameraModel& camera, bool color)
 }
 
 void Renderer::rasterize(const Eigen::Vector2d* v, int count, double A, double B, double C,
-                         std::int32_t id) {
+                         kernels::FaceId id) {
   // Edges with endpoints in canonical order (by y, then x), so that an edge shared by two
   // faces gives both the same crossings; horizontal edges never cross a pixel row.
   struct Edge {
@@ -207,7 +220,7 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
 
   if (faces_.size() < kFacesPerBox * scene.count) faces_.resize(kFacesPerBox * scene.count);
   std::fill(depth_.begin(), depth_.end(), 0.0f);
-  std::fill(ids_.begin(), ids_.end(), -1);
+  std::fill(ids_.begin(), ids_.end(), kernels::kNoFace);
 
   for (std::size_t i = 0; i < scene.count; ++i) {
     const Eigen::Matrix4d X_WB = scene.X_WorldBox(i);
@@ -255,7 +268,7 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
         z_min = std::min(z_min, q.z());
       }
 
-      const std::int32_t id = static_cast<std::int32_t>(kFacesPerBox * i + f);
+      const auto id = static_cast<kernels::FaceId>(kFacesPerBox * i + f);
       Face& face = faces_[id];
       // Lambert with ambient, in the world frame where the lamp is.
       const Eigen::Vector3d n_W = R_WB.col(axes.normal_axis) * axes.normal_sign;
@@ -388,7 +401,7 @@ void Renderer::shade_run(const Face& face, const float* rx, const float* ry, int
 }
 
 template <int kChannels>
-void Renderer::shade(std::uint8_t* out, const RenderOptions& options) {
+void Renderer::shade(std::uint8_t* out, const RenderOptions& options, NoiseStream* noise) {
   std::uint8_t background[kChannels];
   if (kChannels == 3) {
     for (int c = 0; c < 3; ++c) {
@@ -401,11 +414,15 @@ void Renderer::shade(std::uint8_t* out, const RenderOptions& options) {
   }
   for (int y = 0; y < height_; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * width_;
-    const std::int32_t* ids;
+    const kernels::FaceId* ids;
     const float* rx;
     const float* ry;
     if (distorted_) {
-      kernels::gather_ids(ids_.data(), gather_.data() + row, width_, row_ids_.data());
+      for (std::int32_t r = gather_row_start_[y]; r < gather_row_start_[y + 1]; ++r) {
+        const GatherRun& run = gather_runs_[r];
+        std::memcpy(row_ids_.data() + run.x, ids_.data() + run.source,
+                    static_cast<std::size_t>(run.length) * sizeof(kernels::FaceId));
+      }
       ids = row_ids_.data();
       rx = ray_x_.data() + row;
       ry = ray_y_.data() + row;
@@ -418,9 +435,9 @@ void Renderer::shade(std::uint8_t* out, const RenderOptions& options) {
     std::uint8_t* line = out + row * kChannels;
     int x = 0;
     while (x < width_) {
-      const std::int32_t id = ids[x];
+      const kernels::FaceId id = ids[x];
       const int end = x + kernels::run_length(ids + x, width_ - x);
-      if (id < 0) {
+      if (id == kernels::kNoFace) {
         for (int k = x; k < end; ++k) {
           for (int c = 0; c < kChannels; ++c) line[k * kChannels + c] = background[c];
         }
@@ -429,6 +446,7 @@ void Renderer::shade(std::uint8_t* out, const RenderOptions& options) {
       }
       x = end;
     }
+    if (noise != nullptr) noise->add(line);
   }
 }
 
@@ -452,30 +470,38 @@ void Renderer::render(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& 
       }
     }
   }
+  if (scene.count > kMaxBoxes) {
+    throw std::invalid_argument("Renderer: at most " + std::to_string(kMaxBoxes) +
+                                " boxes per scene, got " + std::to_string(scene.count));
+  }
   setup_faces(X_WorldCamera, scene, options);
   rendered_ = true;
+  // Noise comes after the optics: row by row while shading when there is no blur.
+  const std::size_t row_bytes = static_cast<std::size_t>(width_) * channels_;
+  NoiseStream noise(options.noise_sigma, options.seed, row_bytes);
+  const bool blur = options.blur_sigma > 0.0;
   if (channels_ == 3) {
-    shade<3>(out, options);
+    shade<3>(out, options, blur ? nullptr : &noise);
   } else {
-    shade<1>(out, options);
+    shade<1>(out, options, blur ? nullptr : &noise);
   }
-  if (options.blur_sigma > 0.0) {
+  if (blur) {
     cv::Mat image(height_, width_, CV_8UC(channels_), out);
     cv::GaussianBlur(image, image, cv::Size(0, 0), options.blur_sigma, options.blur_sigma,
                      cv::BORDER_REPLICATE);
+    for (int y = 0; y < height_; ++y) noise.add(out + y * row_bytes);
   }
-  add_gaussian_noise(out, static_cast<std::size_t>(height_),
-                     static_cast<std::size_t>(width_) * channels_, options.noise_sigma, options.seed);
 }
 
 void Renderer::face_ids(std::int32_t* out) const {
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
+  auto id = [](kernels::FaceId f) { return f == kernels::kNoFace ? -1 : static_cast<std::int32_t>(f); };
   if (!rendered_) {
     std::fill(out, out + n, -1);
   } else if (distorted_) {
-    for (std::size_t i = 0; i < n; ++i) out[i] = ids_[gather_[i]];
+    for (std::size_t i = 0; i < n; ++i) out[i] = id(ids_[gather_[i]]);
   } else {
-    std::copy(ids_.begin(), ids_.end(), out);
+    for (std::size_t i = 0; i < n; ++i) out[i] = id(ids_[i]);
   }
 }
 

@@ -26,6 +26,7 @@
 #include "vision/box_scene.h"
 #include "vision/camera.h"
 #include "vision/raster_kernels.h"
+#include "vision/sensor_noise.h"
 
 namespace cogbaxter::vision {
 
@@ -53,6 +54,9 @@ void validate_options(const RenderOptions& options);
 /// Renders box scenes for one camera. Not thread-safe: one renderer per thread.
 class Renderer {
  public:
+  /// Face ids are 16-bit in the buffers (one value marks "nothing").
+  static constexpr std::size_t kMaxBoxes = (kernels::kNoFace - 1) / kFacesPerBox;
+
   /// A renderer producing `color` (RGB, 3 channels) or grey (1 channel) frames for `camera`.
   explicit Renderer(const CameraModel& camera, bool color = false);
 
@@ -64,7 +68,8 @@ class Renderer {
   /// `out`: height x width x channels bytes, row-major (RGB interleaved when in colour).
   /// Glyphs are printed on blocks only; other kinds ignore their glyphs.
   /// @throws std::invalid_argument if X_WorldCamera is not rigid, the scene or options are
-  ///         invalid, or a block glyph is not drawable (printable ASCII, '!' to '~').
+  ///         invalid, a block glyph is not drawable (printable ASCII, '!' to '~'), or the scene
+  ///         has more than kMaxBoxes boxes.
   void render(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& scene,
               const RenderOptions& options, std::uint8_t* out);
 
@@ -94,9 +99,10 @@ class Renderer {
   void setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& scene,
                    const RenderOptions& options);
   void rasterize(const Eigen::Vector2d* vertices, int count, double A, double B, double C,
-                 std::int32_t id);
+                 kernels::FaceId id);
+  // Shades every row into `out`; adds the sensor noise row by row when `noise` is given.
   template <int kChannels>
-  void shade(std::uint8_t* out, const RenderOptions& options);
+  void shade(std::uint8_t* out, const RenderOptions& options, NoiseStream* noise);
   template <int kChannels>
   void shade_run(const Face& face, const float* rx, const float* ry, int n, std::uint8_t* out);
 
@@ -112,13 +118,22 @@ class Renderer {
   double ideal_cx_;
   double ideal_cy_;
   std::vector<float> depth_;           // inverse depth, 0 = nothing
-  std::vector<std::int32_t> ids_;      // face id, -1 = nothing
+  std::vector<kernels::FaceId> ids_;   // face id, kNoFace = nothing
   std::vector<std::int32_t> gather_;   // output pixel -> ideal pixel (distorted only)
+  // The gather as runs of output pixels that read consecutive ideal pixels (the lens bends
+  // rows only slowly): one copy per run instead of a lookup per pixel.
+  struct GatherRun {
+    std::int32_t x;       // first output pixel of the run in its row
+    std::int32_t source;  // its ideal pixel
+    std::int32_t length;
+  };
+  std::vector<GatherRun> gather_runs_;
+  std::vector<std::int32_t> gather_row_start_;  // each output row's first run, plus an end
   std::vector<float> ray_x_;           // undistorted x per output pixel (distorted) or column
   std::vector<float> ray_y_;           // undistorted y per output pixel (distorted) or row
   // Per-frame scratch.
   std::vector<Face> faces_;            // indexed by face id
-  std::vector<std::int32_t> row_ids_;
+  std::vector<kernels::FaceId> row_ids_;
   std::vector<float> row_y_;
   std::vector<float> row_u_, row_v_, row_paper_, row_ink_;
   std::vector<std::int32_t> row_index_;

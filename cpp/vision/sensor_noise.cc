@@ -51,21 +51,27 @@ const NoisePool& NoisePool::instance() {
   return pool;
 }
 
-void add_gaussian_noise(std::uint8_t* data, std::size_t rows, std::size_t row_bytes, double sigma,
-                        std::uint64_t seed) {
-  if (!(sigma > 0.0) || rows == 0 || row_bytes == 0) return;
+NoiseStream::NoiseStream(double sigma, std::uint64_t seed, std::size_t row_bytes)
+    : pool_(NoisePool::instance().data()),
+      scale_(sigma > 0.0 ? static_cast<std::int32_t>(std::lround(16.0 * sigma)) : 0),
+      row_bytes_(row_bytes),
+      rng_(seed) {
   if (row_bytes > NoisePool::kSize / 2) {
-    throw std::invalid_argument("add_gaussian_noise: rows longer than " +
+    throw std::invalid_argument("NoiseStream: rows longer than " +
                                 std::to_string(NoisePool::kSize / 2) + " bytes");
   }
-  const std::int8_t* pool = NoisePool::instance().data();
-  const auto scale = static_cast<std::int32_t>(std::lround(16.0 * sigma));
-  SplitMix64 rng(seed);
-  const std::size_t span = NoisePool::kSize - row_bytes + 1;
-  for (std::size_t r = 0; r < rows; ++r) {
-    const std::size_t offset = rng.next() % span;
-    kernels::add_noise(data + r * row_bytes, pool + offset, static_cast<int>(row_bytes), scale);
-  }
+}
+
+void NoiseStream::add(std::uint8_t* row) {
+  if (scale_ == 0 || row_bytes_ == 0) return;
+  const std::size_t offset = rng_.next() % (NoisePool::kSize - row_bytes_ + 1);
+  kernels::add_noise(row, pool_ + offset, static_cast<int>(row_bytes_), scale_);
+}
+
+void add_gaussian_noise(std::uint8_t* data, std::size_t rows, std::size_t row_bytes, double sigma,
+                        std::uint64_t seed) {
+  NoiseStream stream(sigma, seed, row_bytes);
+  for (std::size_t r = 0; r < rows; ++r) stream.add(data + r * row_bytes);
 }
 
 }  // namespace cogbaxter::vision

@@ -41,9 +41,23 @@ class NoisePool {
   std::vector<std::int8_t> samples_;
 };
 
-/// Adds N(0, sigma^2) grey levels to `rows` rows of `row_bytes` bytes each (rounded and
-/// saturated to 0..255), with the noise stream of `seed`. sigma <= 0 leaves the data untouched.
-/// @throws std::invalid_argument if a row is longer than half the pool.
+/// Adds N(0, sigma^2) grey levels to image rows, one row at a time in order (rounded and
+/// saturated to 0..255): the stream of `seed` gives every frame the same noise.
+class NoiseStream {
+ public:
+  /// @throws std::invalid_argument if rows are longer than half the pool.
+  NoiseStream(double sigma, std::uint64_t seed, std::size_t row_bytes);
+  /// Adds noise to the next row (row_bytes bytes). sigma <= 0 leaves it untouched.
+  void add(std::uint8_t* row);
+
+ private:
+  const std::int8_t* pool_;
+  std::int32_t scale_;
+  std::size_t row_bytes_;
+  SplitMix64 rng_;
+};
+
+/// Adds noise to `rows` rows of `row_bytes` bytes: NoiseStream over the whole image.
 void add_gaussian_noise(std::uint8_t* data, std::size_t rows, std::size_t row_bytes, double sigma,
                         std::uint64_t seed);
 

@@ -15,7 +15,7 @@ relative to the camera. The full orientation of the face is in ``X_CameraFace``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -24,9 +24,8 @@ from cogbaxter._core import vision as _vision
 from cogbaxter.vision.camera import CameraModel
 
 
-@dataclass(frozen=True)
-class Detection:
-    """One block seen by the detector.
+class Detection(NamedTuple):
+    """One block seen by the detector (an immutable record; cheap to build per frame).
 
     Attributes:
         letter: the identified glyph, or None when the symbol is not in the alphabet.
@@ -154,20 +153,23 @@ class Detector:
         code, best, score, corners, X, p, yaw, view, rms, rep, alt, p_alt = self._core.detect(
             image, up_Camera
         )
+        letters = [chr(c) if c else None for c in code.tolist()]
+        best_letters = [chr(c) for c in best.tolist()]
         return [
-            Detection(
-                chr(code[i]) if code[i] else None,
-                chr(best[i]),
-                float(score[i]),
-                corners[i],
-                X[i],
-                p[i],
-                float(yaw[i]),
-                float(view[i]),
-                float(rms[i]),
-                float(rep[i]),
-                float(alt[i]),
-                p_alt[i],
+            Detection(*fields)
+            for fields in zip(
+                letters,
+                best_letters,
+                score.tolist(),
+                corners,
+                X,
+                p,
+                yaw.tolist(),
+                view.tolist(),
+                rms.tolist(),
+                rep.tolist(),
+                alt.tolist(),
+                p_alt,
+                strict=True,
             )
-            for i in range(len(code))
         ]
