@@ -50,6 +50,9 @@ constexpr double kObliqueSlack = 0.26;  // 15 degrees
 // kAmbiguousSeparation block sizes).
 constexpr double kAmbiguousRatio = 0.85;
 constexpr double kAmbiguousSeparation = 0.2;
+// Below this ratio the outer square alone settles the tilt; above it the inner square is
+// measured as well before deciding.
+constexpr double kRefineRatio = 0.5;
 // With an up direction, a branch whose face is within this of level or upright (radians)
 // wins over one that is this much further off.
 constexpr double kRestingTolerance = 0.17;  // 10 degrees
@@ -204,6 +207,15 @@ bool intersect(const Line& a, const Line& b, Eigen::Vector2d* p) {
   if (std::abs(det) < 1e-12) return false;
   *p = {(a.c * b.n.y() - a.n.y() * b.c) / det, (a.n.x() * b.c - a.c * b.n.x()) / det};
   return true;
+}
+
+// How far apart the two branches of a planar pose put the centre of a block of edge `block`.
+double block_separation(const PlanarPose& pose, double block) {
+  const Eigen::Isometry3d& X = pose.X_CameraModel;
+  const Eigen::Isometry3d& Y = pose.X_CameraModel_alternative;
+  return ((X.translation() - X.linear().col(2) * (block / 2)) -
+          (Y.translation() - Y.linear().col(2) * (block / 2)))
+      .norm();
 }
 
 float median_of(std::vector<float>* values) {
@@ -500,9 +512,9 @@ void Detector::sample_bands(const Eigen::Matrix3d& label_to_pixel, int per_side)
     const Eigen::Vector2d r = apply(label_to_pixel, ring_point(kRingBand, s).x(), ring_point(kRingBand, s).y());
     const Eigen::Vector2d m = apply(label_to_pixel, ring_point(kMarginBand, s).x(), ring_point(kMarginBand, s).y());
     const Eigen::Vector2d c = apply(label_to_pixel, ring_point(kInnerBand, s).x(), ring_point(kInnerBand, s).y());
-    ring_.push_back(bilinear(grey_, r.x(), r.y()));
-    paper_.push_back(bilinear(grey_, m.x(), m.y()));
-    paper_.push_back(bilinear(grey_, c.x(), c.y()));
+    ring_.push_back(sample(r.x(), r.y()));
+    paper_.push_back(sample(m.x(), m.y()));
+    paper_.push_back(sample(c.x(), c.y()));
   }
   sorted_ = ring_;
   ink_level_ = median_of(&sorted_);
@@ -612,6 +624,12 @@ bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, const Ed
   return true;
 }
 
+float Detector::sample(double x, double y) const {
+  return inside_ ? bilinear_inside(grey_.ptr<std::uint8_t>(), grey_.step[0], static_cast<float>(x),
+                                   static_cast<float>(y))
+                 : bilinear(grey_, x, y);
+}
+
 bool Detector::reject(const Candidate& candidate, Rejection why) {
   ++statistics_.rejected[static_cast<int>(why)];
   const Eigen::Vector2d centre = 0.25 * (candidate.corners[0] + candidate.corners[1] +
@@ -622,6 +640,17 @@ bool Detector::reject(const Candidate& candidate, Rejection why) {
 
 bool Detector::refine(const Candidate& candidate, Detection* detection) {
   const std::array<Eigen::Vector2d, 4> model = square_corners(label::kRingOuter);
+  // Whether every sample of the label (its paper reaches 0.9 / 0.7 of the ring's size, with a
+  // margin for coarse corners) lies inside the image, so that sampling needs no clamping.
+  {
+    const Eigen::Vector2d centre = 0.25 * (candidate.corners[0] + candidate.corners[1] +
+                                           candidate.corners[2] + candidate.corners[3]);
+    double reach = 0.0;
+    for (const Eigen::Vector2d& c : candidate.corners) reach = std::max(reach, (c - centre).norm());
+    reach = reach * (label::kPaper / label::kRingOuter) + 12.0;
+    inside_ = centre.x() - reach >= 0.0 && centre.y() - reach >= 0.0 &&
+              centre.x() + reach < grey_.cols - 1 && centre.y() + reach < grey_.rows - 1;
+  }
   Eigen::Matrix3d H;
   if (!homography_from_4(model, candidate.corners, &H)) return reject(candidate, Rejection::kEdges);
   sample_bands(H, 6);
@@ -680,17 +709,6 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
     return reject(candidate, Rejection::kOccluded);
   }
 
-  // The ring's inner edge too: a second, concentric square on the same plane, which doubles
-  // the evidence for the pose (and must agree with the outer one).
-  std::array<Eigen::Vector2d, 4> inner_pixels, inner_normalized;
-  const std::array<Eigen::Vector2d, 4> inner_model = square_corners(label::kRingInner);
-  for (int k = 0; k < 4; ++k) inner_pixels[k] = apply(H, inner_model[k].x(), inner_model[k].y());
-  double inner_rms = 0.0;
-  if (!fit_sides(inner_pixels, {1.5, kStep, 3, 8, -1.0, true}, &inner_normalized, &inner_rms)) {
-    return reject(candidate, Rejection::kEdges);
-  }
-  if (inner_rms > kMaxEdgeRms) return reject(candidate, Rejection::kStraightness);
-
   // Ink coverage over the glyph grid; cells larger than a pixel or two are supersampled.
   const double ring_side = 0.25 * ((pixels[1] - pixels[0]).norm() + (pixels[2] - pixels[1]).norm() +
                                    (pixels[3] - pixels[2]).norm() + (pixels[0] - pixels[3]).norm());
@@ -713,7 +731,7 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
     const float dX = Hf(0, 0) * step, dY = Hf(1, 0) * step, dZ = Hf(2, 0) * step;
     float* row = cells_.data() + (i / sub) * kGrid;
     for (int j = 0; j < n; ++j, X += dX, Y += dY, Z += dZ) {
-      row[j / sub] += bilinear(grey_, X / Z, Y / Z);
+      row[j / sub] += sample(X / Z, Y / Z);
     }
   }
   const float per_cell = 1.0f / static_cast<float>(sub * sub);
@@ -752,18 +770,32 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   detection->score = best_score;
   detection->code_point = best_score >= config_.min_score && !rival_wins ? best->code_point : 0;
 
-  // Start the corners at the glyph's top-left; the pose is that of both squares of the ring.
+  // Start the corners at the glyph's top-left. The pose is the ring's outer square's; where
+  // the tilt is in doubt, its inner square is measured too (a second, concentric square on
+  // the same plane doubles the evidence).
   std::array<Eigen::Vector2d, 8> observed, model_points;
   const std::array<Eigen::Vector2d, 4> outer_m = square_corners(label::kRingOuter * config_.block_size);
   const std::array<Eigen::Vector2d, 4> inner_m = square_corners(label::kRingInner * config_.block_size);
   for (int k = 0; k < 4; ++k) {
     detection->corners[k] = pixels[(k + best_turn) % 4];
     observed[k] = normalized[(k + best_turn) % 4];
-    observed[k + 4] = inner_normalized[(k + best_turn) % 4];
     model_points[k] = outer_m[k];
     model_points[k + 4] = inner_m[k];
   }
-  const PlanarPose pose = planar_pose(model_points.data(), observed.data(), 8, 3);
+  PlanarPose pose = planar_pose(model_points.data(), observed.data(), 4, 3);
+  if (pose.ok && pose.rms > kRefineRatio * pose.rms_alternative &&
+      block_separation(pose, config_.block_size) > kAmbiguousSeparation * config_.block_size) {
+    std::array<Eigen::Vector2d, 4> inner_pixels, inner_normalized;
+    const std::array<Eigen::Vector2d, 4> inner_model = square_corners(label::kRingInner);
+    for (int k = 0; k < 4; ++k) inner_pixels[k] = apply(H, inner_model[k].x(), inner_model[k].y());
+    double inner_rms = 0.0;
+    if (!fit_sides(inner_pixels, {1.5, kStep, 3, 8, -1.0, true}, &inner_normalized, &inner_rms)) {
+      return reject(candidate, Rejection::kEdges);
+    }
+    if (inner_rms > kMaxEdgeRms) return reject(candidate, Rejection::kStraightness);
+    for (int k = 0; k < 4; ++k) observed[k + 4] = inner_normalized[(k + best_turn) % 4];
+    pose = planar_pose(model_points.data(), observed.data(), 8, 3);
+  }
   if (!pose.ok) return reject(candidate, Rejection::kEdges);
   // The planar ambiguity: a small face seen obliquely can fit a tilt either way about the
   // line of sight almost equally well. When the two branches disagree on where the block is,
@@ -773,10 +805,8 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   Eigen::Isometry3d Y = pose.X_CameraModel_alternative;
   double rms_chosen = pose.rms, rms_other = pose.rms_alternative;
   const double half = config_.block_size / 2;
-  const double separation = ((X.translation() - X.linear().col(2) * half) -
-                             (Y.translation() - Y.linear().col(2) * half)).norm();
   if (pose.rms > kAmbiguousRatio * pose.rms_alternative &&
-      separation > kAmbiguousSeparation * config_.block_size) {
+      block_separation(pose, config_.block_size) > kAmbiguousSeparation * config_.block_size) {
     if (up_Camera_ == nullptr) return reject(candidate, Rejection::kAmbiguous);
     // How far each branch's face normal is from level or upright.
     auto misalignment = [&](const Eigen::Isometry3d& T) {

@@ -180,6 +180,8 @@ class Detector {
                  std::array<Eigen::Vector2d, 4>* normalized, double* rms);
   bool refine(const Candidate& candidate, Detection* detection);
   bool reject(const Candidate& candidate, Rejection why);
+  // Bilinear sample of the frame at (x, y), clamped at the border unless inside_.
+  float sample(double x, double y) const;
 
   CameraModel camera_;
   DetectorConfig config_;
@@ -205,6 +207,7 @@ class Detector {
   std::vector<Eigen::Vector2d> edge_points_;
   double ink_level_ = 0.0, paper_level_ = 0.0;
   const Eigen::Vector3d* up_Camera_ = nullptr;  // during detect(): the caller's up, if any
+  bool inside_ = false;  // during refine(): the candidate's label lies well inside the frame
   DetectorStatistics statistics_;
 };
 
