@@ -52,7 +52,9 @@ struct DetectorConfig {
   /// Decimation of the candidate stage (1, 2 or 4), or 0 to choose from the camera and
   /// max_distance (2 when the ring is at least 16 pixels across at max_distance, else 1).
   int decimation = 0;
-  /// Similarity (normalised cross-correlation, -1..1) below which a glyph is unknown.
+  /// Similarity (normalised cross-correlation, -1..1) below which a glyph is unknown. A glyph
+  /// is also unknown when another capital letter or digit, not in the alphabet, matches it
+  /// better (by a small margin).
   double min_score = 0.75;
   /// Faces seen more obliquely than this (radians, between the face normal and the line of
   /// sight) are not reported: their letter and pose are unreliable.

@@ -279,7 +279,10 @@ void register_vision(py::module_& m) {
 
   py::class_<Renderer>(m, "Renderer",
                        "Software rasteriser of box scenes for one camera (not thread-safe).")
+      // The renderer copies the camera; nothing passed to it is referenced afterwards.
       .def(py::init<const CameraModel&, bool>(), py::arg("camera"), py::arg("color") = false)
+      // reference_internal (pybind11's default for properties): the returned camera keeps
+      // its renderer alive.
       .def_property_readonly("camera", &Renderer::camera)
       .def_property_readonly("color", &Renderer::color)
       .def_property_readonly("channels", &Renderer::channels)
@@ -341,8 +344,10 @@ void register_vision(py::module_& m) {
       .def_readwrite("min_contrast", &DetectorConfig::min_contrast);
 
   py::class_<Detector>(m, "Detector", "Block detector for one camera (not thread-safe).")
+      // The detector copies camera and config; a frame is referenced only during detect().
       .def(py::init<const CameraModel&, const DetectorConfig&>(), py::arg("camera"),
            py::arg("config"))
+      // reference_internal: the returned camera keeps its detector alive.
       .def_property_readonly("camera", &Detector::camera)
       .def_property_readonly("decimation", &Detector::decimation)
       .def(

@@ -72,8 +72,10 @@ class Detector:
 
     Args:
         camera: the camera that took the frames (size, intrinsics, distortion).
-        alphabet: the glyphs to identify; others come back unknown. Glyphs that look alike
-            under a quarter turn (e.g. "6" and "9") cannot both be in it.
+        alphabet: the glyphs to identify; others come back unknown (a symbol is unknown when
+            it scores below ``min_score`` or when a capital letter or digit outside the
+            alphabet matches it better). Glyphs that look alike under a quarter turn (e.g.
+            "6" and "9") cannot both be in it.
         block_size: edge of the cubic blocks, metres.
         max_distance: farthest block distance to support, metres (sizes the search).
         min_score: similarity below which a symbol is unknown.
