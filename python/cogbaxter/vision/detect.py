@@ -15,18 +15,17 @@ relative to the camera. The full orientation of the face is in ``X_CameraFace``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from cogbaxter._core import vision as _vision
 from cogbaxter.vision.camera import CameraModel
 
 
-@dataclass(frozen=True)
-class Detection:
-    """One block seen by the detector.
+class Detection(NamedTuple):
+    """One block seen by the detector (an immutable record; cheap to build per frame).
 
     Attributes:
         letter: the identified glyph, or None when the symbol is not in the alphabet.
@@ -40,6 +39,11 @@ class Detection:
         yaw: block yaw about the optical axis modulo 90 degrees, radians in [-pi/4, pi/4).
         view_angle: angle between the face normal and the line of sight, radians.
         edge_rms: RMS distance of the ring's edge points from straight lines, pixels.
+        reprojection_rms: RMS reprojection error of the ring's corners under the pose, pixels.
+        alternative_rms: the same under the other branch of the planar ambiguity (the face
+            tilted the other way about the line of sight); near reprojection_rms, the tilt,
+            and so the block centre, is uncertain.
+        p_CameraBlock_alternative: (3,) the block centre under that other branch.
     """
 
     letter: str | None
@@ -51,6 +55,9 @@ class Detection:
     yaw: float
     view_angle: float
     edge_rms: float
+    reprojection_rms: float
+    alternative_rms: float
+    p_CameraBlock_alternative: NDArray[np.float64]
 
     @property
     def unknown(self) -> bool:
@@ -65,8 +72,10 @@ class Detector:
 
     Args:
         camera: the camera that took the frames (size, intrinsics, distortion).
-        alphabet: the glyphs to identify; others come back unknown. Glyphs that look alike
-            under a quarter turn (e.g. "6" and "9") cannot both be in it.
+        alphabet: the glyphs to identify; others come back unknown (a symbol is unknown when
+            it scores below ``min_score`` or when a capital letter or digit outside the
+            alphabet matches it better). Glyphs that look alike under a quarter turn (e.g.
+            "6" and "9") cannot both be in it.
         block_size: edge of the cubic blocks, metres.
         max_distance: farthest block distance to support, metres (sizes the search).
         min_score: similarity below which a symbol is unknown.
@@ -117,37 +126,52 @@ class Detector:
 
         Returns:
             Counts (``contrast_tiles``, ``candidates``, then rejections by reason:
-            ``contrast``, ``edges``, ``straightness``, ``occluded``, ``oblique``, ``merged``)
+            ``contrast``, ``edges``, ``straightness``, ``occluded``, ``oblique``, ``merged``,
+            ``ambiguous``)
             and each rejected candidate as ``(reason, x, y)``, its centre in pixels.
         """
         counts, rejections = self._core.statistics()
         return dict(counts), [(str(r), float(x), float(y)) for r, x, y in rejections]
 
-    def detect(self, image: NDArray[np.uint8]) -> list[Detection]:
+    def detect(
+        self, image: NDArray[np.uint8], up_Camera: ArrayLike | None = None
+    ) -> list[Detection]:
         """Every block whose label is wholly visible in ``image``.
 
         Args:
             image: (h, w) grey or (h, w, 3) RGB uint8, C-contiguous, the camera's size.
+            up_Camera: the world's up direction in the camera frame, if known (from the
+                arm's kinematics). Blocks resting flat have level or upright faces, which
+                settles the tilt of small, oblique faces; without it those are not reported.
 
         Returns:
             One detection per block, most frontal face first; empty if none is seen.
 
         Raises:
             TypeError: if ``image`` is not uint8.
-            ValueError: if it is not C-contiguous or its shape does not match the camera.
+            ValueError: if it is not C-contiguous, its shape does not match the camera, or
+                up_Camera is not a finite, non-zero 3-vector.
         """
-        code, best, score, corners, X, p, yaw, view, rms = self._core.detect(image)
+        code, best, score, corners, X, p, yaw, view, rms, rep, alt, p_alt = self._core.detect(
+            image, up_Camera
+        )
+        letters = [chr(c) if c else None for c in code.tolist()]
+        best_letters = [chr(c) for c in best.tolist()]
         return [
-            Detection(
-                chr(code[i]) if code[i] else None,
-                chr(best[i]),
-                float(score[i]),
-                corners[i],
-                X[i],
-                p[i],
-                float(yaw[i]),
-                float(view[i]),
-                float(rms[i]),
+            Detection(*fields)
+            for fields in zip(
+                letters,
+                best_letters,
+                score.tolist(),
+                corners,
+                X,
+                p,
+                yaw.tolist(),
+                view.tolist(),
+                rms.tolist(),
+                rep.tolist(),
+                alt.tolist(),
+                p_alt,
+                strict=True,
             )
-            for i in range(len(code))
         ]
