@@ -67,7 +67,12 @@ def _bench(name: str | None, args: list[str]) -> int:
     if folder is None:
         print("cogbaxter: benchmarks come with the source checkout (bench/)", file=sys.stderr)
         return 2
-    scripts = {p.stem: p for p in sorted(folder.glob("*.py")) if not p.stem.startswith("_")}
+    # A benchmark is a script; modules the scripts share have no __main__ block.
+    scripts = {
+        p.stem: p
+        for p in sorted(folder.glob("*.py"))
+        if '__name__ == "__main__"' in p.read_text(encoding="utf-8")
+    }
     if name is None:
         width = max(map(len, scripts), default=0)
         print(
