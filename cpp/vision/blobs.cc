@@ -1,6 +1,7 @@
 #include "vision/blobs.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -24,7 +25,13 @@ void BlobFinder::find(const cv::Mat& image, const cv::Rect& roi) {
     int x = roi.x;
     const int end = roi.x + roi.width;
     while (x < end) {
-      // Skip background eight bytes at a time (most of a region is background).
+      // Skip background 32, then 8 bytes at a time (most of an image is background).
+      while (x + 32 <= end) {
+        std::uint64_t word[4];
+        std::memcpy(word, row + x, 32);
+        if ((word[0] | word[1] | word[2] | word[3]) != 0) break;
+        x += 32;
+      }
       while (x + 8 <= end) {
         std::uint64_t word;
         std::memcpy(&word, row + x, 8);
@@ -72,11 +79,62 @@ void BlobFinder::find(const cv::Mat& image, const cv::Rect& roi) {
 
 void BlobFinder::trace(const cv::Mat& image, const cv::Rect& roi, const Blob& blob,
                        std::vector<cv::Point>* boundary) const {
-  // Neighbours clockwise in the image (y down), starting east.
-  static const int dx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
-  static const int dy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-  // Direction index of a unit offset (dx + 1) + 3 (dy + 1).
-  static const int direction_of[9] = {5, 6, 7, 4, -1, 0, 3, 2, 1};
+  // A blob at least a pixel inside the ROI needs no bounds checks: every neighbour probed is
+  // in it.
+  if (blob.x0 > roi.x && blob.y0 > roi.y && blob.x1 < roi.x + roi.width - 1 &&
+      blob.y1 < roi.y + roi.height - 1) {
+    trace_inside(image, blob, boundary);
+    return;
+  }
+  trace_clipped(image, roi, blob, boundary);
+}
+
+namespace {
+
+// Neighbours clockwise in the image (y down), starting east, twice over so that a search from
+// any direction needs no wrap-around.
+constexpr int kDx[16] = {1, 1, 0, -1, -1, -1, 0, 1, 1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDy[16] = {0, 1, 1, 1, 0, -1, -1, -1, 0, 1, 1, 1, 0, -1, -1, -1};
+// After a move in direction d, the search around the new pixel starts just past the
+// background pixel examined before it (direction (d + 7) % 8 from the old pixel), whose
+// direction from the new pixel this is.
+constexpr int kBack[8] = {6, 6, 0, 0, 2, 2, 4, 4};
+
+}  // namespace
+
+void BlobFinder::trace_inside(const cv::Mat& image, const Blob& blob,
+                              std::vector<cv::Point>* boundary) {
+  const std::uint8_t* data = image.ptr<std::uint8_t>();
+  const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(image.step[0]);
+  std::ptrdiff_t offset[16];
+  for (int k = 0; k < 16; ++k) offset[k] = kDx[k] + kDy[k] * step;
+  boundary->clear();
+  const cv::Point start = blob.start;
+  boundary->push_back(start);
+  cv::Point current = start;
+  const std::uint8_t* p = data + start.y * step + start.x;
+  int back = 4;  // entering the start pixel from the west
+  int first = -1;  // the direction of the first move
+  const std::size_t limit = 4 * static_cast<std::size_t>(blob.area) + 8;
+  while (boundary->size() < limit) {
+    int d = back + 1;
+    while (d <= back + 8 && p[offset[d]] == 0) ++d;
+    if (d > back + 8) return;  // a single pixel
+    d &= 7;
+    // Stop on re-entering the start the way the trace first left it (Jacob's criterion).
+    if (current == start && first >= 0 && d == first) break;
+    if (first < 0) first = d;
+    p += offset[d];
+    current.x += kDx[d];
+    current.y += kDy[d];
+    back = kBack[d];
+    if (current == start) continue;
+    boundary->push_back(current);
+  }
+}
+
+void BlobFinder::trace_clipped(const cv::Mat& image, const cv::Rect& roi, const Blob& blob,
+                               std::vector<cv::Point>* boundary) {
   auto foreground = [&](int x, int y) {
     return x >= roi.x && y >= roi.y && x < roi.x + roi.width && y < roi.y + roi.height &&
            image.ptr<std::uint8_t>(y)[x] != 0;
@@ -84,33 +142,103 @@ void BlobFinder::trace(const cv::Mat& image, const cv::Rect& roi, const Blob& bl
   boundary->clear();
   const cv::Point start = blob.start;
   boundary->push_back(start);
-  // Entering the start pixel from the west: its west and upper neighbours are background.
   cv::Point current = start;
   int back = 4;
-  cv::Point first_move(-1, -1);
+  int first = -1;
   const std::size_t limit = 4 * static_cast<std::size_t>(blob.area) + 8;
   while (boundary->size() < limit) {
-    int d = -1;
-    for (int k = 1; k <= 8; ++k) {
-      const int c = (back + k) % 8;
-      if (foreground(current.x + dx[c], current.y + dy[c])) {
-        d = c;
-        break;
-      }
-    }
-    if (d < 0) return;  // a single pixel
-    const cv::Point next(current.x + dx[d], current.y + dy[d]);
-    // Stop on re-entering the start the way the trace first left it (Jacob's criterion).
-    if (current == start && first_move.x >= 0 && next == first_move) break;
-    if (first_move.x < 0) first_move = next;
-    // The new backtrack is the background pixel examined just before `next`.
-    const int p = (d + 7) % 8;
-    const int bx = dx[p] - dx[d], by = dy[p] - dy[d];
-    back = direction_of[(bx + 1) + 3 * (by + 1)];
-    current = next;
+    int d = back + 1;
+    while (d <= back + 8 && !foreground(current.x + kDx[d], current.y + kDy[d])) ++d;
+    if (d > back + 8) return;
+    d &= 7;
+    if (current == start && first >= 0 && d == first) break;
+    if (first < 0) first = d;
+    current.x += kDx[d];
+    current.y += kDy[d];
+    back = kBack[d];
     if (current == start) continue;
     boundary->push_back(current);
   }
+}
+
+bool quadrilateral_of(const std::vector<cv::Point>& boundary, double tolerance, double min_area,
+                      std::array<cv::Point, 4>* corners) {
+  const int n = static_cast<int>(boundary.size());
+  if (n < 8) return false;
+  const cv::Point* p = boundary.data();
+  // Perimeter (steps are straight or diagonal), twice the area and the centroid, in one pass.
+  int straight = 0, diagonal = 0;
+  long twice_area = 0, sx = 0, sy = 0;
+  for (int i = 0, j = n - 1; i < n; j = i++) {
+    const int dx = p[i].x - p[j].x, dy = p[i].y - p[j].y;
+    (dx != 0 && dy != 0 ? diagonal : straight) += 1;
+    twice_area += static_cast<long>(p[j].x) * p[i].y - static_cast<long>(p[i].x) * p[j].y;
+    sx += p[i].x;
+    sy += p[i].y;
+  }
+  if (0.5 * std::abs(static_cast<double>(twice_area)) < min_area) return false;
+  const double eps = tolerance * (straight + diagonal * std::sqrt(2.0));
+  // On a convex polygon the point farthest from an inner point is a vertex, and so is the
+  // point farthest from a vertex.
+  auto farthest_from = [&](double cx, double cy) {
+    int best = 0;
+    double best_d = -1.0;
+    for (int i = 0; i < n; ++i) {
+      const double d = (p[i].x - cx) * (p[i].x - cx) + (p[i].y - cy) * (p[i].y - cy);
+      if (d > best_d) best_d = d, best = i;
+    }
+    return best;
+  };
+  const int a = farthest_from(static_cast<double>(sx) / n, static_cast<double>(sy) / n);
+  const int c = farthest_from(p[a].x, p[a].y);
+  // The point of the chain from index `from` forwards to `to` farthest from their chord, and
+  // that distance.
+  auto farthest_off = [&](int from, int to, double* distance) {
+    const double ux = p[to].x - p[from].x, uy = p[to].y - p[from].y;
+    const double length = std::hypot(ux, uy);
+    int best = from;
+    double best_d = 0.0;
+    const int end = to > from ? to : to + n;
+    for (int k = from + 1; k < end; ++k) {
+      const int i = k < n ? k : k - n;
+      const double d = std::abs(ux * (p[i].y - p[from].y) - uy * (p[i].x - p[from].x));
+      if (d > best_d) best_d = d, best = i;
+    }
+    *distance = length > 0.0 ? best_d / length : 0.0;
+    return best;
+  };
+  // Douglas-Peucker from a and c, splitting chains while a point lies more than eps off its
+  // chord, and giving up at a fifth vertex.
+  int index[5] = {a, c};
+  int vertices = 2;
+  int chains[8][2] = {{a, c}, {c, a}};
+  int pending = 2;
+  while (pending > 0) {
+    const int from = chains[pending - 1][0], to = chains[pending - 1][1];
+    --pending;
+    double deviation;
+    const int split = farthest_off(from, to, &deviation);
+    if (deviation <= eps) continue;
+    if (vertices == 4) return false;  // more than four corners
+    index[vertices++] = split;
+    chains[pending][0] = from, chains[pending][1] = split, ++pending;
+    chains[pending][0] = split, chains[pending][1] = to, ++pending;
+  }
+  if (vertices != 4) return false;  // a triangle, a line or a speck
+  // In boundary order from a.
+  auto after_a = [&](int i) { return i >= a ? i - a : i - a + n; };
+  std::sort(index, index + 4, [&](int i, int j) { return after_a(i) < after_a(j); });
+  // Convex: consecutive edges turn the same way at every corner.
+  int turns = 0;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point e0 = p[index[(k + 1) % 4]] - p[index[k]];
+    const cv::Point e1 = p[index[(k + 2) % 4]] - p[index[(k + 1) % 4]];
+    const long cross = static_cast<long>(e0.x) * e1.y - static_cast<long>(e0.y) * e1.x;
+    turns += cross > 0 ? 1 : cross < 0 ? -1 : 0;
+  }
+  if (std::abs(turns) != 4) return false;
+  for (int k = 0; k < 4; ++k) (*corners)[k] = p[index[k]];
+  return true;
 }
 
 }  // namespace cogbaxter::vision

@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <array>
 #include <vector>
 
 namespace cogbaxter::vision {
@@ -36,11 +37,23 @@ class BlobFinder {
     int parent;     // union-find
   };
   int root(int i);
+  static void trace_inside(const cv::Mat& image, const Blob& blob, std::vector<cv::Point>* boundary);
+  static void trace_clipped(const cv::Mat& image, const cv::Rect& roi, const Blob& blob,
+                            std::vector<cv::Point>* boundary);
 
   std::vector<Run> runs_;
   std::vector<int> row_start_;  // index of each ROI row's first run, plus an end marker
   std::vector<int> blob_of_root_;
   std::vector<Blob> blobs_;
 };
+
+/// Whether a closed boundary (as traced by BlobFinder, clockwise or not) is a convex
+/// quadrilateral: every boundary point within `tolerance` times the perimeter of the lines
+/// joining four of its points, each of those well off the others' lines, and the four in
+/// convex position; then `corners` are those points in boundary order. This is what the
+/// Douglas-Peucker simplification of the boundary to four vertices would find, without its
+/// recursion or allocation. False for fewer than 8 points or an area below `min_area`.
+bool quadrilateral_of(const std::vector<cv::Point>& boundary, double tolerance, double min_area,
+                      std::array<cv::Point, 4>* corners);
 
 }  // namespace cogbaxter::vision

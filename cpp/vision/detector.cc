@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <cstdio>
+#include <cstdlib>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -40,9 +43,11 @@ constexpr double kMarginBand = (label::kPaper + label::kRingOuter) / 4;
 constexpr double kInnerBand = (label::kRingInner + label::kGlyphBox) / 4 + 0.01;
 constexpr int kBandSamplesPerSide = 16;
 // Edge fitting: points per side, search step along the normal, straightness limits.
-constexpr double kStep = 0.5;
+constexpr int kEdgePoints = 12;       // per side of the ring's outer edge
+constexpr int kInnerEdgePoints = 10;  // per side of its inner edge
 constexpr double kMaxEdgeRms = 0.75;       // pixels
 constexpr double kMinEdgeFraction = 0.6;   // of the points sampled on a side
+constexpr double kMinEdgeStep = 0.35;      // of the ring's contrast, over two pixels
 // Coarse corners can be a few pixels off, which tilts a rough pose by up to this much.
 constexpr double kObliqueSlack = 0.26;  // 15 degrees
 // A pose is ambiguous when the other planar branch reprojects nearly as well (its error at
@@ -352,134 +357,98 @@ bool Detector::find_candidates() {
   const cv::Mat& small = decimation_ == 1 ? grey_ : decimated_;
   const int w = small.cols, h = small.rows;
   const int tw = (w + kTile - 1) / kTile, th = (h + kTile - 1) / kTile;
+  const int full = w / kTile;  // tiles spanning kTile whole columns
   const std::size_t tiles = static_cast<std::size_t>(tw) * th;
   tile_min_.resize(tiles);
   tile_max_.resize(tiles);
-  column_min_.resize(w);
-  column_max_.resize(w);
+  spread_min_.resize(tiles);
+  spread_max_.resize(tiles);
+  column_min_.resize(std::max(w, tw));
+  column_max_.resize(std::max(w, tw));
   for (int ty = 0; ty < th; ++ty) {
-    // Min and max down each column of the tile row (vectorises), then across each tile.
+    // Min and max down each column of the tile row, then across each tile's columns, then
+    // across each tile's horizontal neighbours (the 3x3 neighbourhood, separably).
     const int y0 = ty * kTile, y1 = std::min(h, y0 + kTile);
     std::uint8_t* cmin = column_min_.data();
     std::uint8_t* cmax = column_max_.data();
     std::copy_n(small.ptr<std::uint8_t>(y0), w, cmin);
     std::copy_n(small.ptr<std::uint8_t>(y0), w, cmax);
     for (int y = y0 + 1; y < y1; ++y) kernels::min_max_accumulate(small.ptr<std::uint8_t>(y), w, cmin, cmax);
-    for (int tx = 0; tx < tw; ++tx) {
-      std::uint8_t lo = 255, hi = 0;
-      for (int x = tx * kTile; x < std::min(w, (tx + 1) * kTile); ++x) {
-        lo = std::min(lo, cmin[x]);
-        hi = std::max(hi, cmax[x]);
-      }
-      tile_min_[static_cast<std::size_t>(ty) * tw + tx] = lo;
-      tile_max_[static_cast<std::size_t>(ty) * tw + tx] = hi;
+    std::uint8_t* mn = tile_min_.data() + static_cast<std::size_t>(ty) * tw;
+    std::uint8_t* mx = tile_max_.data() + static_cast<std::size_t>(ty) * tw;
+    kernels::min_max_groups4(cmin, cmax, full, mn, mx);
+    if (full < tw) {  // a last, narrower tile
+      mn[full] = *std::min_element(cmin + full * kTile, cmin + w);
+      mx[full] = *std::max_element(cmax + full * kTile, cmax + w);
     }
+    kernels::min_max_spread3(mn, mx, tw, spread_min_.data() + static_cast<std::size_t>(ty) * tw,
+                             spread_max_.data() + static_cast<std::size_t>(ty) * tw);
   }
   // A threshold of 0 marks a region without ink on paper: no pixel is below it.
   const std::uint8_t* thresholds = threshold_table();
-  // Each tile's 3x3 neighbourhood, separably: across (into the spread buffers), then down.
-  spread_min_.resize(tiles);
-  spread_max_.resize(tiles);
-  for (int ty = 0; ty < th; ++ty) {
-    const std::uint8_t* mn = tile_min_.data() + static_cast<std::size_t>(ty) * tw;
-    const std::uint8_t* mx = tile_max_.data() + static_cast<std::size_t>(ty) * tw;
-    std::uint8_t* smn = spread_min_.data() + static_cast<std::size_t>(ty) * tw;
-    std::uint8_t* smx = spread_max_.data() + static_cast<std::size_t>(ty) * tw;
-    for (int tx = 0; tx < tw; ++tx) {
-      const int a = std::max(0, tx - 1), b = std::min(tw - 1, tx + 1);
-      smn[tx] = std::min({mn[a], mn[tx], mn[b]});
-      smx[tx] = std::max({mx[a], mx[tx], mx[b]});
-    }
-  }
-  tile_thr_.assign(tiles, 0);
-  bool any = false;
+  tile_thr_.resize(tiles);
+  int contrast_tiles = 0;
   const int min_contrast = static_cast<int>(std::ceil(config_.min_contrast));
+  std::uint8_t* lo = column_min_.data();  // reused: the 3x3 minimum and maximum of a tile row
+  std::uint8_t* hi = column_max_.data();
   for (int ty = 0; ty < th; ++ty) {
     const std::size_t up = static_cast<std::size_t>(std::max(0, ty - 1)) * tw;
     const std::size_t here = static_cast<std::size_t>(ty) * tw;
     const std::size_t down = static_cast<std::size_t>(std::min(th - 1, ty + 1)) * tw;
+    kernels::min3_max3(spread_min_.data() + up, spread_min_.data() + here, spread_min_.data() + down,
+                       spread_max_.data() + up, spread_max_.data() + here, spread_max_.data() + down,
+                       tw, lo, hi);
+    std::uint8_t* thr = tile_thr_.data() + here;
     for (int tx = 0; tx < tw; ++tx) {
-      const int lo = std::min({spread_min_[up + tx], spread_min_[here + tx], spread_min_[down + tx]});
-      const int hi = std::max({spread_max_[up + tx], spread_max_[here + tx], spread_max_[down + tx]});
-      if (hi - lo >= min_contrast && 5 * lo <= 2 * hi) {  // lo <= kDarkRatio * hi
-        tile_thr_[here + tx] = thresholds[lo * 256 + hi];
-        any = true;
-      }
+      const bool ink_on_paper = hi[tx] - lo[tx] >= min_contrast && 5 * lo[tx] <= 2 * hi[tx];  // lo <= kDarkRatio * hi
+      thr[tx] = ink_on_paper ? thresholds[lo[tx] * 256 + hi[tx]] : 0;
+      contrast_tiles += ink_on_paper;
     }
   }
-  statistics_.contrast_tiles = static_cast<int>(
-      std::count_if(tile_thr_.begin(), tile_thr_.end(), [](std::uint8_t t) { return t != 0; }));
-  if (!any) return false;
+  statistics_.contrast_tiles = contrast_tiles;
+  if (contrast_tiles == 0) return false;
 
   binary_.create(h, w, CV_8UC1);
   std::uint8_t* thr = column_min_.data();  // reused: the threshold of each column
   for (int y = 0; y < h; ++y) {
     if (y % kTile == 0) {
       const std::uint8_t* tile = tile_thr_.data() + static_cast<std::size_t>(y / kTile) * tw;
-      for (int x = 0; x < w; ++x) thr[x] = tile[x / kTile];
+      for (int tx = 0; tx < full; ++tx) {
+        const std::uint32_t four = tile[tx] * 0x01010101u;
+        std::memcpy(thr + kTile * tx, &four, kTile);
+      }
+      std::fill(thr + full * kTile, thr + w, tile[tw - 1]);
     }
     kernels::below(small.ptr<std::uint8_t>(y), thr, w, binary_.ptr<std::uint8_t>(y));
   }
-  // Dark pixels exist only in tiles with contrast, so each 8-connected group of such tiles
-  // holds whole blobs: trace contours in each group's bounding box, not the whole frame.
-  tile_group_.assign(tiles, -1);
-  int groups = 0;
-  for (std::size_t seed = 0; seed < tiles; ++seed) {
-    if (tile_thr_[seed] == 0 || tile_group_[seed] >= 0) continue;
-    int x0 = tw, y0 = th, x1 = -1, y1 = -1;
-    tile_stack_.assign(1, static_cast<int>(seed));
-    tile_group_[seed] = groups;
-    while (!tile_stack_.empty()) {
-      const int t = tile_stack_.back();
-      tile_stack_.pop_back();
-      const int tx = t % tw, ty = t / tw;
-      x0 = std::min(x0, tx), x1 = std::max(x1, tx), y0 = std::min(y0, ty), y1 = std::max(y1, ty);
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = tx + dx, ny = ty + dy;
-          if (nx < 0 || ny < 0 || nx >= tw || ny >= th) continue;
-          const std::size_t n = static_cast<std::size_t>(ny) * tw + nx;
-          if (tile_thr_[n] != 0 && tile_group_[n] < 0) {
-            tile_group_[n] = groups;
-            tile_stack_.push_back(static_cast<int>(n));
-          }
-        }
-      }
+  // Every blob at any depth (a ring sits inside the dark blob of its block's side faces and
+  // the table); only the outer boundaries of plausible ones are traced. Dark pixels exist only
+  // in tiles with contrast, so most of the frame is skipped a word at a time.
+  const cv::Rect all(0, 0, w, h);
+  blob_finder_.find(binary_, all);
+  for (const BlobFinder::Blob& blob : blob_finder_.blobs()) {
+    const int bw = blob.x1 - blob.x0 + 1, bh = blob.y1 - blob.y0 + 1;
+    if (bw < kMinSide || bh < kMinSide || bw > w / 2 || bh > h / 2) continue;
+    if (blob.x0 <= 1 || blob.y0 <= 1 || blob.x1 >= w - 2 || blob.y1 >= h - 2) {
+      continue;  // touches the border: the face is not wholly in view
     }
-    const cv::Rect roi(x0 * kTile, y0 * kTile, std::min(w, (x1 + 1) * kTile) - x0 * kTile,
-                       std::min(h, (y1 + 1) * kTile) - y0 * kTile);
-    // Every blob at any depth (a ring sits inside the dark blob of its block's side faces and
-    // the table); only the outer boundaries of plausible ones are traced.
-    blob_finder_.find(binary_, roi);
-    for (const BlobFinder::Blob& blob : blob_finder_.blobs()) {
-      // The box of one group can overlap another's: take each blob in its own group only.
-      const std::size_t tile = static_cast<std::size_t>(blob.start.y / kTile) * tw + blob.start.x / kTile;
-      if (tile_group_[tile] != groups) continue;
-      const int bw = blob.x1 - blob.x0 + 1, bh = blob.y1 - blob.y0 + 1;
-      if (bw < kMinSide || bh < kMinSide || bw > w / 2 || bh > h / 2) continue;
-      if (blob.x0 <= 1 || blob.y0 <= 1 || blob.x1 >= w - 2 || blob.y1 >= h - 2) {
-        continue;  // touches the border: the face is not wholly in view
-      }
-      blob_finder_.trace(binary_, roi, blob, &boundary_);
-      add_candidate(boundary_, w, h);
-    }
-    ++groups;
+    blob_finder_.trace(binary_, all, blob, &boundary_);
+    add_candidate(boundary_, w, h);
   }
   statistics_.candidates = static_cast<int>(candidates_.size());
   return !candidates_.empty();
 }
 
 void Detector::add_candidate(const std::vector<cv::Point>& contour, int w, int h) {
-  if (contour.size() < 8 || cv::contourArea(contour) < kMinSide * kMinSide) return;
-  cv::approxPolyDP(contour, polygon_, 0.05 * cv::arcLength(contour, true), true);
-  if (polygon_.size() != 4 || !cv::isContourConvex(polygon_)) return;
+  std::array<cv::Point, 4> polygon;
+  if (!quadrilateral_of(contour, 0.05, kMinSide * kMinSide, &polygon)) return;
   const double sx = static_cast<double>(grey_.cols) / w, sy = static_cast<double>(grey_.rows) / h;
   Candidate candidate;
   double shortest = 1e9, longest = 0.0;
   for (int k = 0; k < 4; ++k) {
     // Contour points are centres of the outermost dark pixels.
-    candidate.corners[k] = {(polygon_[k].x + 0.5) * sx - 0.5, (polygon_[k].y + 0.5) * sy - 0.5};
-    const cv::Point side = polygon_[(k + 1) % 4] - polygon_[k];
+    candidate.corners[k] = {(polygon[k].x + 0.5) * sx - 0.5, (polygon[k].y + 0.5) * sy - 0.5};
+    const cv::Point side = polygon[(k + 1) % 4] - polygon[k];
     const double length = std::hypot(side.x, side.y);
     shortest = std::min(shortest, length);
     longest = std::max(longest, length);
@@ -524,74 +493,80 @@ void Detector::sample_bands(const Eigen::Matrix3d& label_to_pixel, int per_side)
 
 bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, const EdgeSearch& search,
                          std::array<Eigen::Vector2d, 4>* normalized, double* rms) {
-  const double step = search.step;
-  const int taps = search.taps;
-  const int max_points = search.points;
-  const float polarity = static_cast<float>(search.polarity);
   // Lines are fitted in normalised coordinates (where the sides are straight despite the lens)
   // or, for the rough first pass, in pixels; residuals are reported in pixels either way.
   const double to_pixels = search.normalized ? camera_.fx() : 1.0;
-  const int steps = std::min(static_cast<int>(2 * search.reach / step) + 1, kMaxSteps);
-  const double reach = step * (steps - 1) / 2;
-  const double contrast = paper_level_ - ink_level_;
-  float profile[kMaxSteps], gradient[kMaxSteps];
+  const int polarity = search.polarity > 0 ? 1 : -1;
+  // A step of the ring over two pixels is most of the contrast; this keeps noise out.
+  const int threshold =
+      std::max(1, static_cast<int>(std::lround(kMinEdgeStep * (paper_level_ - ink_level_))));
+  const std::uint8_t* data = grey_.ptr<std::uint8_t>();
+  const std::ptrdiff_t row_step = static_cast<std::ptrdiff_t>(grey_.step[0]);
   Line lines[4];
   double sum_sq = 0.0;
   int total = 0;
   for (int side = 0; side < 4; ++side) {
     const Eigen::Vector2d a = corners[side], b = corners[(side + 1) % 4];
-    const double length = (b - a).norm();
+    const Eigen::Vector2d d = b - a;
+    const double length = d.norm();
     if (!(length > 2.0)) return false;
-    const Eigen::Vector2d t = (b - a) / length;
-    const Eigen::Vector2d out(t.y(), -t.x());  // outward for a clockwise quadrilateral
-    const int count = std::clamp(static_cast<int>(length / 2), 6, max_points);
-    // Every sample of this side lies within `margin` of the side: if that box is inside the
-    // image, the samples need no clamping.
-    const double margin = reach + taps / 2 + 1.0;
-    const bool inside = std::min(a.x(), b.x()) - margin >= 0.0 && std::min(a.y(), b.y()) - margin >= 0.0 &&
-                        std::max(a.x(), b.x()) + margin < grey_.cols - 1 &&
-                        std::max(a.y(), b.y()) + margin < grey_.rows - 1;
-    const std::uint8_t* data = grey_.ptr<std::uint8_t>();
-    const std::size_t row_step = grey_.step[0];
-    const float tx = static_cast<float>(t.x()), ty = static_cast<float>(t.y());
-    const float ox = static_cast<float>(out.x() * step), oy = static_cast<float>(out.y() * step);
+    // Profiles run along the image axis nearest the side's normal (columns for a side nearer
+    // horizontal, rows otherwise), so that every sample is a whole pixel: u is the coordinate
+    // along the side's axis, v the one across it.
+    const bool columns = std::abs(d.x()) >= std::abs(d.y());
+    const double au = columns ? a.x() : a.y(), av = columns ? a.y() : a.x();
+    const double du = columns ? d.x() : d.y(), dv = columns ? d.y() : d.x();
+    const double slope = dv / du;  // |slope| <= 1
+    // The v component of the outward normal (d.y, -d.x) / length of a clockwise quadrilateral.
+    const double out_v = (columns ? -d.x() : d.y()) / length;
+    const int sign = (out_v > 0 ? 1 : -1) * polarity;
+    // Steps are looked for within `half` - 1 pixels of the side, along the axis.
+    const int half = std::clamp(static_cast<int>(std::lround(search.reach / std::abs(out_v))), 2,
+                                kMaxSteps / 2 - 2);
+    const std::ptrdiff_t stride = columns ? row_step : 1;
+    const int extent_u = columns ? grey_.cols : grey_.rows;
+    const int extent_v = columns ? grey_.rows : grey_.cols;
+    const double u0 = au + 0.1 * du, u1 = au + 0.9 * du;
+    const int ub = static_cast<int>(std::ceil(std::min(u0, u1)));
+    const int ue = static_cast<int>(std::floor(std::max(u0, u1)));
+    const int available = ue - ub + 1;
+    if (available < 4) return false;
+    const int count = std::min(search.points, available);
     edge_points_.clear();
     for (int j = 0; j < count; ++j) {
-      const Eigen::Vector2d base = a + (b - a) * (0.1 + 0.8 * (j + 0.5) / count);
-      const float x0 = static_cast<float>(base.x() - out.x() * reach);
-      const float y0 = static_cast<float>(base.y() - out.y() * reach);
-      const int half = taps / 2;
-      if (inside) {
-        for (int i = 0; i < steps; ++i) {
-          const float px = x0 + ox * i, py = y0 + oy * i;
-          float sum = 0.0f;
-          for (int k = -half; k <= half; ++k) sum += bilinear_inside(data, row_step, px + k * tx, py + k * ty);
-          profile[i] = sum;
-        }
-      } else {
-        for (int i = 0; i < steps; ++i) {
-          const float px = x0 + ox * i, py = y0 + oy * i;
-          float sum = 0.0f;
-          for (int k = -half; k <= half; ++k) sum += bilinear(grey_, px + k * tx, py + k * ty);
-          profile[i] = sum;
-        }
-      }
-      // The strongest step of the wanted polarity along the outward normal: rising for the
-      // ring's outer edge (dark ring, light paper outside), falling for its inner edge.
-      int best = -1;
-      float best_gradient = static_cast<float>(0.2 * contrast * taps);  // profiles are sums
-      for (int i = 1; i + 1 < steps; ++i) {
-        gradient[i] = polarity * (profile[i + 1] - profile[i - 1]);
-        if (gradient[i] > best_gradient) {
-          best_gradient = gradient[i];
+      const int u = ub + (2 * j + 1) * available / (2 * count);
+      const double v_line = av + (u - au) * slope;
+      const int centre = static_cast<int>(std::lround(v_line));
+      // The profile, cut at the frame's border.
+      const int v0 = std::max(0, centre - half - 1);
+      const int n = std::min(extent_v, centre + half + 2) - v0;
+      if (u < 0 || u >= extent_u || n < 5) continue;  // off the frame
+      const std::uint8_t* p = columns ? data + v0 * row_step + u : data + u * row_step + v0;
+      int profile[kMaxSteps];
+      for (int i = 0; i < n; ++i) profile[i] = p[i * stride];
+      // The wanted step rises away from the ring: outwards for the ring's outer edge (dark
+      // ring, light paper outside), inwards for its inner edge. Of the strong steps, the one
+      // nearest the expected place: the face's edge, what lies beyond it or the glyph can
+      // step as much or more, but a few pixels further off.
+      int gradient[kMaxSteps];
+      for (int i = 1; i + 1 < n; ++i) gradient[i] = sign * (profile[i + 1] - profile[i - 1]);
+      int best = -1, best_distance = n;
+      for (int i = 2; i + 2 < n; ++i) {  // peaks with both neighbours, for the sub-pixel fit
+        const bool peak = gradient[i] >= threshold && gradient[i] >= gradient[i - 1] &&
+                          gradient[i] >= gradient[i + 1];
+        const int distance = std::abs(v0 + i - centre);
+        if (peak && (distance < best_distance ||
+                     (distance == best_distance && gradient[i] > gradient[best]))) {
           best = i;
+          best_distance = distance;
         }
       }
-      if (best <= 1 || best >= steps - 2) continue;  // no edge, or at the end of the search
+      if (best < 0) continue;  // no edge
       const double g0 = gradient[best - 1], g1 = gradient[best], g2 = gradient[best + 1];
       const double curvature = g0 - 2 * g1 + g2;
       const double offset = curvature < 0 ? std::clamp(0.5 * (g0 - g2) / curvature, -0.5, 0.5) : 0.0;
-      const Eigen::Vector2d edge = base + out * (-reach + step * (best + offset));
+      const double v = v0 + best + offset;
+      const Eigen::Vector2d edge = columns ? Eigen::Vector2d(u, v) : Eigen::Vector2d(v, u);
       edge_points_.push_back(search.normalized ? undistort(edge) : edge);
     }
     const auto needed = static_cast<std::size_t>(std::ceil(kMinEdgeFraction * count));
@@ -680,10 +655,10 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   const double wide = std::clamp(0.14 * side_px, 2.0 + decimation_, 10.0);
   std::array<Eigen::Vector2d, 4> normalized, pixels;
   double rms = 0.0;
-  if (!fit_sides(candidate.corners, {wide, 1.0, 1, 6, +1.0, false}, &pixels, &rms)) {
+  if (!fit_sides(candidate.corners, {wide, 6, +1.0, false}, &pixels, &rms)) {
     return reject(candidate, Rejection::kEdges);
   }
-  if (!fit_sides(pixels, {1.5, kStep, 3, 10, +1.0, true}, &normalized, &rms)) {
+  if (!fit_sides(pixels, {1.5, kEdgePoints, +1.0, true}, &normalized, &rms)) {
     return reject(candidate, Rejection::kEdges);
   }
   detection->edge_rms = rms;
@@ -789,7 +764,7 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
     const std::array<Eigen::Vector2d, 4> inner_model = square_corners(label::kRingInner);
     for (int k = 0; k < 4; ++k) inner_pixels[k] = apply(H, inner_model[k].x(), inner_model[k].y());
     double inner_rms = 0.0;
-    if (!fit_sides(inner_pixels, {1.5, kStep, 3, 8, -1.0, true}, &inner_normalized, &inner_rms)) {
+    if (!fit_sides(inner_pixels, {1.5, kInnerEdgePoints, -1.0, true}, &inner_normalized, &inner_rms)) {
       return reject(candidate, Rejection::kEdges);
     }
     if (inner_rms > kMaxEdgeRms) return reject(candidate, Rejection::kStraightness);

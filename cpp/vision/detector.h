@@ -146,7 +146,7 @@ class Detector {
                                 const Eigen::Vector3d* up_Camera = nullptr);
 
  private:
-  static constexpr int kMaxSteps = 48;  // edge search samples along a normal
+  static constexpr int kMaxSteps = 48;  // edge search samples across a side
 
   struct Candidate {
     std::array<Eigen::Vector2d, 4> corners;  // full-resolution pixels, clockwise
@@ -159,9 +159,7 @@ class Detector {
 
   // How one pass of fit_sides looks for an edge.
   struct EdgeSearch {
-    double reach;     // pixels either side of the given side
-    double step;      // between samples along the normal, pixels
-    int taps;         // samples averaged along the side at each step (1 or 3)
+    double reach;     // pixels either side of the given side, along its normal
     int points;       // at most this many edge points per side
     double polarity;  // +1: the step rises outwards (outer edge), -1: falls (inner edge)
     bool normalized;  // fit in normalised coordinates (else pixels, and return pixels)
@@ -197,12 +195,10 @@ class Detector {
   cv::Mat binary_;
   std::vector<std::uint8_t> tile_min_, tile_max_, tile_thr_, column_min_, column_max_;
   std::vector<std::uint8_t> spread_min_, spread_max_;
-  std::vector<int> tile_group_, tile_stack_;
   std::vector<double> undistorted_;  // normalised x, y on a grid of pixels (distortion only)
   int undistort_columns_ = 0, undistort_rows_ = 0;
   BlobFinder blob_finder_;
   std::vector<cv::Point> boundary_;
-  std::vector<cv::Point> polygon_;
   std::vector<Candidate> candidates_;
   std::vector<Detection> found_;
   std::vector<float> cells_, ring_, paper_, residuals_, sorted_;

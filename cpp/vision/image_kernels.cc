@@ -37,6 +37,45 @@ void min_max_accumulate(const std::uint8_t* __restrict row, int n, std::uint8_t*
 }
 
 COGBAXTER_KERNEL
+void min_max_groups4(const std::uint8_t* __restrict col_lo, const std::uint8_t* __restrict col_hi,
+                     int groups, std::uint8_t* __restrict lo, std::uint8_t* __restrict hi) {
+  for (int t = 0; t < groups; ++t) {
+    const std::uint8_t* a = col_lo + 4 * t;
+    const std::uint8_t* b = col_hi + 4 * t;
+    lo[t] = std::min(std::min(a[0], a[1]), std::min(a[2], a[3]));
+    hi[t] = std::max(std::max(b[0], b[1]), std::max(b[2], b[3]));
+  }
+}
+
+COGBAXTER_KERNEL
+void min_max_spread3(const std::uint8_t* __restrict in_lo, const std::uint8_t* __restrict in_hi,
+                     int n, std::uint8_t* __restrict lo, std::uint8_t* __restrict hi) {
+  lo[0] = std::min(in_lo[0], in_lo[1]);
+  hi[0] = std::max(in_hi[0], in_hi[1]);
+  for (int x = 1; x + 1 < n; ++x) {
+    // On values, not the references std::min returns: that keeps the loop branch-free.
+    const std::uint8_t a = in_lo[x - 1], b = in_lo[x], c = in_lo[x + 1];
+    const std::uint8_t d = in_hi[x - 1], e = in_hi[x], f = in_hi[x + 1];
+    const std::uint8_t ab = a < b ? a : b, de = d > e ? d : e;
+    lo[x] = ab < c ? ab : c;
+    hi[x] = de > f ? de : f;
+  }
+  lo[n - 1] = std::min(in_lo[n - 2], in_lo[n - 1]);
+  hi[n - 1] = std::max(in_hi[n - 2], in_hi[n - 1]);
+}
+
+COGBAXTER_KERNEL
+void min3_max3(const std::uint8_t* __restrict lo_a, const std::uint8_t* __restrict lo_b,
+               const std::uint8_t* __restrict lo_c, const std::uint8_t* __restrict hi_a,
+               const std::uint8_t* __restrict hi_b, const std::uint8_t* __restrict hi_c, int n,
+               std::uint8_t* __restrict lo, std::uint8_t* __restrict hi) {
+  for (int x = 0; x < n; ++x) {
+    lo[x] = std::min(std::min(lo_a[x], lo_b[x]), lo_c[x]);
+    hi[x] = std::max(std::max(hi_a[x], hi_b[x]), hi_c[x]);
+  }
+}
+
+COGBAXTER_KERNEL
 void below(const std::uint8_t* __restrict row, const std::uint8_t* __restrict threshold, int n,
            std::uint8_t* __restrict out) {
   for (int x = 0; x < n; ++x) out[x] = row[x] < threshold[x] ? 255 : 0;

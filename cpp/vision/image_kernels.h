@@ -16,6 +16,21 @@ void decimate2_row(const std::uint8_t* a, const std::uint8_t* b, int out_width, 
 /// Element-wise running minimum and maximum: lo = min(lo, row), hi = max(hi, row).
 void min_max_accumulate(const std::uint8_t* row, int n, std::uint8_t* lo, std::uint8_t* hi);
 
+/// Min and max over each group of four consecutive entries: lo[t] = min(col_lo[4t .. 4t+3]),
+/// hi[t] = max(col_hi[4t .. 4t+3]), for t < groups.
+void min_max_groups4(const std::uint8_t* col_lo, const std::uint8_t* col_hi, int groups,
+                     std::uint8_t* lo, std::uint8_t* hi);
+
+/// Min and max over each entry and its two neighbours in a row (the row's ends are
+/// clamped): lo[x] = min(in_lo[x-1 .. x+1]), hi[x] = max(in_hi[x-1 .. x+1]); n >= 2.
+void min_max_spread3(const std::uint8_t* in_lo, const std::uint8_t* in_hi, int n,
+                     std::uint8_t* lo, std::uint8_t* hi);
+
+/// Element-wise min of three rows and max of three rows.
+void min3_max3(const std::uint8_t* lo_a, const std::uint8_t* lo_b, const std::uint8_t* lo_c,
+               const std::uint8_t* hi_a, const std::uint8_t* hi_b, const std::uint8_t* hi_c,
+               int n, std::uint8_t* lo, std::uint8_t* hi);
+
 /// out[x] = 255 where row[x] < threshold[x], else 0.
 void below(const std::uint8_t* row, const std::uint8_t* threshold, int n, std::uint8_t* out);
 

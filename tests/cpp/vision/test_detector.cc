@@ -116,10 +116,11 @@ TEST(BlobFinder, TracesTheSameOuterBoundaryAsOpenCV) {
   cv::rectangle(image, cv::Rect(10, 8, 30, 25), cv::Scalar(255), 4);  // a ring
   cv::circle(image, cv::Point(60, 40), 9, cv::Scalar(255), -1);        // a disc
   image.at<std::uint8_t>(50, 5) = 255;                                 // a speck
+  cv::rectangle(image, cv::Rect(73, 44, 7, 12), cv::Scalar(255), -1);   // at the border
   BlobFinder finder;
   const cv::Rect all(0, 0, 80, 60);
   finder.find(image, all);
-  ASSERT_EQ(finder.blobs().size(), 3u);
+  ASSERT_EQ(finder.blobs().size(), 4u);
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(image.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
   for (const BlobFinder::Blob& blob : finder.blobs()) {
@@ -139,6 +140,83 @@ TEST(BlobFinder, TracesTheSameOuterBoundaryAsOpenCV) {
     EXPECT_EQ(blob.area, cv::countNonZero(image(cv::Rect(blob.x0, blob.y0, blob.x1 - blob.x0 + 1,
                                                           blob.y1 - blob.y0 + 1))));
   }
+}
+
+// The outer boundary of the only blob of `image`, as the detector traces it.
+std::vector<cv::Point> boundary_of(const cv::Mat& image) {
+  BlobFinder finder;
+  const cv::Rect all(0, 0, image.cols, image.rows);
+  finder.find(image, all);
+  EXPECT_EQ(finder.blobs().size(), 1u);
+  std::vector<cv::Point> boundary;
+  if (!finder.blobs().empty()) finder.trace(image, all, finder.blobs()[0], &boundary);
+  return boundary;
+}
+
+TEST(Quadrilateral, FindsTheCornersDouglasPeuckerFinds) {
+  // Filled and hollow (a ring), square, turned, foreshortened.
+  const std::vector<std::vector<cv::Point>> shapes = {
+      {{20, 20}, {60, 20}, {60, 60}, {20, 60}},
+      {{40, 10}, {70, 40}, {40, 70}, {10, 40}},
+      {{15, 25}, {70, 12}, {64, 50}, {22, 66}},
+      {{30, 20}, {50, 22}, {72, 60}, {12, 58}},
+  };
+  for (const auto& shape : shapes) {
+    for (const int thickness : {static_cast<int>(cv::FILLED), 5}) {
+      cv::Mat image(80, 80, CV_8UC1, cv::Scalar(0));
+      if (thickness == cv::FILLED) {
+        cv::fillConvexPoly(image, shape, cv::Scalar(255));
+      } else {
+        cv::polylines(image, std::vector<std::vector<cv::Point>>{shape}, true, cv::Scalar(255),
+                      thickness);
+      }
+      const std::vector<cv::Point> boundary = boundary_of(image);
+      std::array<cv::Point, 4> corners;
+      ASSERT_TRUE(quadrilateral_of(boundary, 0.05, 25.0, &corners)) << shape[0];
+      std::vector<cv::Point> polygon;
+      cv::approxPolyDP(boundary, polygon, 0.05 * cv::arcLength(boundary, true), true);
+      ASSERT_EQ(polygon.size(), 4u);
+      // The same vertices, in boundary order (each next one is the next vertex either way
+      // round).
+      int first = -1;
+      for (int j = 0; j < 4; ++j) {
+        if (cv::norm(polygon[j] - corners[0]) <= 1.5) first = j;
+      }
+      ASSERT_GE(first, 0) << shape[0] << " " << corners[0];
+      const int direction = cv::norm(polygon[(first + 1) % 4] - corners[1]) <= 1.5 ? 1 : 3;
+      for (int k = 0; k < 4; ++k) {
+        EXPECT_LE(cv::norm(polygon[(first + direction * k) % 4] - corners[k]), 1.5)
+            << shape[0] << " corner " << k;
+      }
+    }
+  }
+}
+
+TEST(Quadrilateral, RefusesWhatIsNotAConvexQuadrilateralAsDouglasPeuckerWould) {
+  auto filled = [](const std::vector<cv::Point>& polygon) {
+    cv::Mat image(80, 80, CV_8UC1, cv::Scalar(0));
+    cv::fillPoly(image, std::vector<std::vector<cv::Point>>{polygon}, cv::Scalar(255));
+    return image;
+  };
+  // A triangle, a pentagon, an L (concave), an arrow head (concave, four corners).
+  const std::vector<std::vector<cv::Point>> shapes = {
+      {{10, 70}, {40, 10}, {70, 70}},
+      {{40, 5}, {75, 30}, {62, 72}, {18, 72}, {5, 30}},
+      {{10, 10}, {30, 10}, {30, 50}, {70, 50}, {70, 70}, {10, 70}},
+      {{10, 10}, {70, 40}, {10, 70}, {35, 40}},
+  };
+  for (const auto& shape : shapes) {
+    const std::vector<cv::Point> boundary = boundary_of(filled(shape));
+    std::array<cv::Point, 4> corners;
+    EXPECT_FALSE(quadrilateral_of(boundary, 0.05, 25.0, &corners)) << shape.size();
+    std::vector<cv::Point> polygon;
+    cv::approxPolyDP(boundary, polygon, 0.05 * cv::arcLength(boundary, true), true);
+    EXPECT_FALSE(polygon.size() == 4 && cv::isContourConvex(polygon)) << shape.size();
+  }
+  // A square smaller than the least area.
+  std::array<cv::Point, 4> corners;
+  EXPECT_FALSE(quadrilateral_of(boundary_of(filled({{10, 10}, {13, 10}, {13, 13}, {10, 13}})), 0.05,
+                                25.0, &corners));
 }
 
 TEST(GlyphAtlas, PrintsAsciiAndRefusesTheRest) {
