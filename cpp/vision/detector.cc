@@ -118,9 +118,9 @@ inline float bilinear_inside(const std::uint8_t* data, std::size_t step, float x
   return top + (bottom - top) * ay;
 }
 
-float bilinear(const cv::Mat& image, double xd, double yd) {
-  const float x = std::clamp(static_cast<float>(xd), 0.0f, image.cols - 1.001f);
-  const float y = std::clamp(static_cast<float>(yd), 0.0f, image.rows - 1.001f);
+float bilinear(const cv::Mat& image, float xf, float yf) {
+  const float x = std::clamp(xf, 0.0f, image.cols - 1.001f);
+  const float y = std::clamp(yf, 0.0f, image.rows - 1.001f);
   const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const float ax = x - x0, ay = y - y0;
   const std::uint8_t* p = image.ptr<std::uint8_t>(y0) + x0;
@@ -133,15 +133,6 @@ float bilinear(const cv::Mat& image, double xd, double yd) {
 Eigen::Vector2d apply(const Eigen::Matrix3d& H, double u, double v) {
   const Eigen::Vector3d q = H * Eigen::Vector3d(u, v, 1.0);
   return q.head<2>() / q.z();
-}
-
-// A point at "radius" d (max(|u|, |v|) = d) on the square ring of label units, parameter s in
-// [0, 4) going once round: side k = floor(s) from corner k to corner k + 1 (detector order).
-Eigen::Vector2d ring_point(double d, double s) {
-  static const double cu[5] = {-1, 1, 1, -1, -1}, cv[5] = {1, 1, -1, -1, 1};
-  const int k = static_cast<int>(s);
-  const double f = s - k;
-  return {d * (cu[k] + (cu[k + 1] - cu[k]) * f), d * (cv[k] + (cv[k + 1] - cv[k]) * f)};
 }
 
 // Quarter turn of a grid: the grid as sampled when the corner order starts one corner later
@@ -200,10 +191,14 @@ Line fit_line(const Eigen::Vector2d* points, int count) {
     sxy += d.x() * d.y();
     syy += d.y() * d.y();
   }
-  // The scatter's major axis is at angle theta = atan2(2 sxy, sxx - syy) / 2; the normal is
-  // perpendicular to it.
-  const double theta = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
-  const Eigen::Vector2d n(-std::sin(theta), std::cos(theta));
+  // The normal is the scatter's minor axis: at angle theta + pi/2, where the major axis is at
+  // theta = atan2(2 sxy, sxx - syy) / 2; its cosine and sine follow from those of 2 theta.
+  const double a = sxx - syy, b = 2.0 * sxy;
+  const double r = std::sqrt(a * a + b * b);
+  const double cos2 = r > 0.0 ? a / r : 1.0;
+  const double c = std::sqrt(std::max(0.0, 0.5 * (1.0 + cos2)));
+  const double s = std::copysign(std::sqrt(std::max(0.0, 0.5 * (1.0 - cos2))), b);
+  const Eigen::Vector2d n(-s, c);
   return {n, n.dot(centroid)};
 }
 
@@ -472,23 +467,53 @@ void Detector::add_candidate(const std::vector<cv::Point>& contour, int w, int h
   candidates_.push_back(candidate);
 }
 
+inline float Detector::sample(float x, float y) const {
+  return inside_ ? bilinear_inside(grey_.ptr<std::uint8_t>(), grey_.step[0], x, y)
+                 : bilinear(grey_, x, y);
+}
+
 void Detector::sample_bands(const Eigen::Matrix3d& label_to_pixel, int per_side) {
-  ring_.clear();
-  paper_.clear();
-  const int n = 4 * per_side;
-  for (int i = 0; i < n; ++i) {
-    const double s = (i + 0.5) * 4.0 / n;
-    const Eigen::Vector2d r = apply(label_to_pixel, ring_point(kRingBand, s).x(), ring_point(kRingBand, s).y());
-    const Eigen::Vector2d m = apply(label_to_pixel, ring_point(kMarginBand, s).x(), ring_point(kMarginBand, s).y());
-    const Eigen::Vector2d c = apply(label_to_pixel, ring_point(kInnerBand, s).x(), ring_point(kInnerBand, s).y());
-    ring_.push_back(sample(r.x(), r.y()));
-    paper_.push_back(sample(m.x(), m.y()));
-    paper_.push_back(sample(c.x(), c.y()));
+  // Grey-level histograms of the ring's samples and the paper's: their medians are the ink
+  // and paper levels, to half a grey level.
+  std::uint16_t ring[256] = {}, paper[256] = {};
+  float ring_max = 0.0f, paper_min = 255.0f;
+  static const float cu[5] = {-1, 1, 1, -1, -1}, cv[5] = {1, 1, -1, -1, 1};
+  const Eigen::Matrix3f H = label_to_pixel.cast<float>();
+  const float bands[3] = {static_cast<float>(kRingBand), static_cast<float>(kMarginBand),
+                          static_cast<float>(kInnerBand)};
+  for (int b = 0; b < 3; ++b) {
+    for (int k = 0; k < 4; ++k) {
+      // Along a side of the band the homography's numerators and denominator are linear.
+      const float d = bands[b];
+      const float u0 = d * cu[k], v0 = d * cv[k];
+      const float du = d * (cu[k + 1] - cu[k]) / per_side, dv = d * (cv[k + 1] - cv[k]) / per_side;
+      float X = H(0, 0) * (u0 + 0.5f * du) + H(0, 1) * (v0 + 0.5f * dv) + H(0, 2);
+      float Y = H(1, 0) * (u0 + 0.5f * du) + H(1, 1) * (v0 + 0.5f * dv) + H(1, 2);
+      float Z = H(2, 0) * (u0 + 0.5f * du) + H(2, 1) * (v0 + 0.5f * dv) + H(2, 2);
+      const float dX = H(0, 0) * du + H(0, 1) * dv, dY = H(1, 0) * du + H(1, 1) * dv;
+      const float dZ = H(2, 0) * du + H(2, 1) * dv;
+      for (int i = 0; i < per_side; ++i, X += dX, Y += dY, Z += dZ) {
+        const float value = sample(X / Z, Y / Z);
+        const int bin = std::min(255, static_cast<int>(value + 0.5f));
+        if (b == 0) {
+          ++ring[bin];
+          ring_max = std::max(ring_max, value);
+        } else {
+          ++paper[bin];
+          paper_min = std::min(paper_min, value);
+        }
+      }
+    }
   }
-  sorted_ = ring_;
-  ink_level_ = median_of(&sorted_);
-  sorted_ = paper_;
-  paper_level_ = median_of(&sorted_);
+  auto median = [](const std::uint16_t* histogram, int count) {
+    int below = 0, bin = 0;
+    while (bin < 255 && below + histogram[bin] <= count / 2) below += histogram[bin++];
+    return static_cast<double>(bin);
+  };
+  ink_level_ = median(ring, 4 * per_side);
+  paper_level_ = median(paper, 8 * per_side);
+  ring_max_ = ring_max;
+  paper_min_ = paper_min;
 }
 
 bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, const EdgeSearch& search,
@@ -536,7 +561,7 @@ bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, const Ed
     for (int j = 0; j < count; ++j) {
       const int u = ub + (2 * j + 1) * available / (2 * count);
       const double v_line = av + (u - au) * slope;
-      const int centre = static_cast<int>(std::lround(v_line));
+      const int centre = static_cast<int>(std::floor(v_line + 0.5));
       // The profile, cut at the frame's border.
       const int v0 = std::max(0, centre - half - 1);
       const int n = std::min(extent_v, centre + half + 2) - v0;
@@ -599,12 +624,6 @@ bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, const Ed
   return true;
 }
 
-float Detector::sample(double x, double y) const {
-  return inside_ ? bilinear_inside(grey_.ptr<std::uint8_t>(), grey_.step[0], static_cast<float>(x),
-                                   static_cast<float>(y))
-                 : bilinear(grey_, x, y);
-}
-
 bool Detector::reject(const Candidate& candidate, Rejection why) {
   ++statistics_.rejected[static_cast<int>(why)];
   const Eigen::Vector2d centre = 0.25 * (candidate.corners[0] + candidate.corners[1] +
@@ -637,7 +656,7 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   {
     std::array<Eigen::Vector2d, 4> rough;
     for (int k = 0; k < 4; ++k) rough[k] = undistort(candidate.corners[k]);
-    const PlanarPose coarse = square_pose(rough, label::kRingOuter * config_.block_size, 1);
+    const PlanarPose coarse = square_pose(rough, label::kRingOuter * config_.block_size, 0);
     if (coarse.ok) {
       const Eigen::Vector3d p = coarse.X_CameraModel.translation();
       const double view = std::acos(std::clamp(-coarse.X_CameraModel.linear().col(2).dot(p) / p.norm(), -1.0, 1.0));
@@ -678,9 +697,7 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
   const double ink = ink_level_, white = paper_level_;
   if (white - ink < config_.min_contrast) return reject(candidate, Rejection::kContrast);
   const double mid = 0.5 * (ink + white);
-  const auto dark_ring = std::count_if(ring_.begin(), ring_.end(), [&](float v) { return v < mid; });
-  const auto light_paper = std::count_if(paper_.begin(), paper_.end(), [&](float v) { return v > mid; });
-  if (dark_ring < static_cast<long>(ring_.size()) || light_paper < static_cast<long>(paper_.size())) {
+  if (!(ring_max_ < mid && paper_min_ > mid)) {
     return reject(candidate, Rejection::kOccluded);
   }
 
@@ -705,8 +722,14 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
     float Z = Hf(2, 0) * u0 + Hf(2, 1) * v + Hf(2, 2);
     const float dX = Hf(0, 0) * step, dY = Hf(1, 0) * step, dZ = Hf(2, 0) * step;
     float* row = cells_.data() + (i / sub) * kGrid;
-    for (int j = 0; j < n; ++j, X += dX, Y += dY, Z += dZ) {
-      row[j / sub] += sample(X / Z, Y / Z);
+    if (inside_) {
+      const std::uint8_t* data = grey_.ptr<std::uint8_t>();
+      const std::size_t step = grey_.step[0];
+      for (int j = 0; j < n; ++j, X += dX, Y += dY, Z += dZ) {
+        row[j / sub] += bilinear_inside(data, step, X / Z, Y / Z);
+      }
+    } else {
+      for (int j = 0; j < n; ++j, X += dX, Y += dY, Z += dZ) row[j / sub] += bilinear(grey_, X / Z, Y / Z);
     }
   }
   const float per_cell = 1.0f / static_cast<float>(sub * sub);

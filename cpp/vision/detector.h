@@ -171,7 +171,8 @@ class Detector {
   // Normalised coordinates of a pixel, from the table when the camera has distortion.
   Eigen::Vector2d undistort(const Eigen::Vector2d& pixel) const;
   // Samples the ring and the paper on both sides of it through a label-to-pixel homography,
-  // per_side points on each side of each band; sets ink_level_ and paper_level_ (medians).
+  // per_side points on each side of each band; sets ink_level_ and paper_level_ (medians),
+  // ring_max_ and paper_min_.
   void sample_bands(const Eigen::Matrix3d& label_to_pixel, int per_side);
   // Locates an edge of the ring along each side of the quadrilateral `corners` (pixels) as
   // `search` says; returns the corners (intersections of the fitted lines) in normalised
@@ -181,7 +182,7 @@ class Detector {
   bool refine(const Candidate& candidate, Detection* detection);
   bool reject(const Candidate& candidate, Rejection why);
   // Bilinear sample of the frame at (x, y), clamped at the border unless inside_.
-  float sample(double x, double y) const;
+  float sample(float x, float y) const;
 
   CameraModel camera_;
   DetectorConfig config_;
@@ -201,9 +202,10 @@ class Detector {
   std::vector<cv::Point> boundary_;
   std::vector<Candidate> candidates_;
   std::vector<Detection> found_;
-  std::vector<float> cells_, ring_, paper_, residuals_, sorted_;
+  std::vector<float> cells_, residuals_, sorted_;
   std::vector<Eigen::Vector2d> edge_points_;
   double ink_level_ = 0.0, paper_level_ = 0.0;
+  float ring_max_ = 0.0f, paper_min_ = 0.0f;  // the lightest ring and darkest paper sample
   const Eigen::Vector3d* up_Camera_ = nullptr;  // during detect(): the caller's up, if any
   bool inside_ = false;  // during refine(): the candidate's label lies well inside the frame
   DetectorStatistics statistics_;

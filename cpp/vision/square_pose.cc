@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -10,19 +11,29 @@ namespace cogbaxter::vision {
 
 namespace {
 
-// Hartley normalisation: moves the centroid to the origin and scales the mean distance to
-// sqrt(2), so the DLT system is well conditioned whatever the units.
-Eigen::Matrix3d normalizing_transform(const std::array<Eigen::Vector2d, 4>& p) {
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  for (const auto& q : p) centroid += q;
-  centroid /= 4.0;
-  double mean = 0.0;
-  for (const auto& q : p) mean += (q - centroid).norm();
-  mean /= 4.0;
-  const double s = mean > 0.0 ? std::sqrt(2.0) / mean : 1.0;
-  Eigen::Matrix3d T;
-  T << s, 0.0, -s * centroid.x(), 0.0, s, -s * centroid.y(), 0.0, 0.0, 1.0;
-  return T;
+// The homography taking the unit square's corners (0, 0), (1, 0), (1, 1), (0, 1) to p[0..3],
+// in closed form (the projective map of a square onto a quadrilateral). False when three of
+// the points are (nearly) collinear: no homography of full rank maps a square onto them.
+bool unit_square_to(const std::array<Eigen::Vector2d, 4>& p, Eigen::Matrix3d* H) {
+  const double x0 = p[0].x(), y0 = p[0].y(), x1 = p[1].x(), y1 = p[1].y();
+  const double x2 = p[2].x(), y2 = p[2].y(), x3 = p[3].x(), y3 = p[3].y();
+  const double dx1 = x1 - x2, dx2 = x3 - x2, dx3 = x0 - x1 + x2 - x3;
+  const double dy1 = y1 - y2, dy2 = y3 - y2, dy3 = y0 - y1 + y2 - y3;
+  const double den = dx1 * dy2 - dx2 * dy1;
+  // Collinearity, relative to the quadrilateral's size: the cross product of the two sides at
+  // each corner against the squared extent.
+  const double extent = std::max({std::abs(x2 - x0) + std::abs(y2 - y0), std::abs(x3 - x1) + std::abs(y3 - y1)});
+  const double tiny = 1e-9 * extent * extent;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d a = p[(k + 1) % 4] - p[k], b = p[(k + 3) % 4] - p[k];
+    if (!(std::abs(a.x() * b.y() - a.y() * b.x()) > tiny)) return false;
+  }
+  const double g = (dx3 * dy2 - dx2 * dy3) / den;
+  const double h = (dx1 * dy3 - dx3 * dy1) / den;
+  *H << x1 - x0 + g * x1, x3 - x0 + h * x3, x0,
+        y1 - y0 + g * y1, y3 - y0 + h * y3, y0,
+        g, h, 1.0;
+  return H->allFinite();
 }
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
@@ -52,7 +63,7 @@ Eigen::Vector3d best_translation(const Eigen::Matrix3d& R, const Eigen::Vector2d
     AtA += ax * ax.transpose() + ay * ay.transpose();
     Atb += ax * (qx * Rm.z() - Rm.x()) + ay * (qy * Rm.z() - Rm.y());
   }
-  return AtA.ldlt().solve(Atb);
+  return AtA.llt().solve(Atb);
 }
 
 // Reprojection RMS; infinity if a point is not in front of the camera.
@@ -89,7 +100,9 @@ void gauss_newton(Eigen::Isometry3d* X, const Eigen::Vector2d* model, const Eige
       JtJ += J.transpose() * J;
       Jtr += J.transpose() * r;
     }
-    const Eigen::Matrix<double, 6, 1> step = JtJ.ldlt().solve(-Jtr);
+    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(JtJ);
+    if (llt.info() != Eigen::Success) return;
+    const Eigen::Matrix<double, 6, 1> step = llt.solve(-Jtr);
     if (!step.allFinite()) return;
     const Eigen::Vector3d w = step.head<3>();
     const double angle = w.norm();
@@ -97,7 +110,9 @@ void gauss_newton(Eigen::Isometry3d* X, const Eigen::Vector2d* model, const Eige
       X->linear() = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * R;
     }
     X->translation() = t + step.tail<3>();
-    if (step.squaredNorm() < 1e-24) return;
+    // Converged: steps of 1e-10 (metres, radians) change nothing that matters, and from the
+    // analytic pose Gauss-Newton gets there in two or three steps.
+    if (step.squaredNorm() < 1e-20) return;
   }
 }
 
@@ -105,28 +120,14 @@ void gauss_newton(Eigen::Isometry3d* X, const Eigen::Vector2d* model, const Eige
 
 bool homography_from_4(const std::array<Eigen::Vector2d, 4>& model,
                        const std::array<Eigen::Vector2d, 4>& image, Eigen::Matrix3d* H) {
-  const Eigen::Matrix3d Tm = normalizing_transform(model);
-  const Eigen::Matrix3d Ti = normalizing_transform(image);
-  Eigen::Matrix<double, 8, 8> A;
-  Eigen::Matrix<double, 8, 1> b;
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector3d m = Tm * model[i].homogeneous();
-    const Eigen::Vector3d q = Ti * image[i].homogeneous();
-    const double mx = m.x(), my = m.y(), qx = q.x(), qy = q.y();
-    A.row(2 * i) << mx, my, 1.0, 0.0, 0.0, 0.0, -qx * mx, -qx * my;
-    A.row(2 * i + 1) << 0.0, 0.0, 0.0, mx, my, 1.0, -qy * mx, -qy * my;
-    b(2 * i) = qx;
-    b(2 * i + 1) = qy;
-  }
-  // Partial pivoting is enough for Hartley-normalised points; degenerate configurations show
-  // as a (near) singular system, caught by the determinant.
-  const Eigen::PartialPivLU<Eigen::Matrix<double, 8, 8>> lu(A);
-  if (!(std::abs(lu.determinant()) > 1e-12)) return false;
-  const Eigen::Matrix<double, 8, 1> h = lu.solve(b);
-  Eigen::Matrix3d Hn;
-  Hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), 1.0;
-  *H = Ti.inverse() * Hn * Tm;
-  return H->allFinite() && std::abs(H->determinant()) > 0.0;
+  Eigen::Matrix3d from_model, from_image;
+  if (!unit_square_to(model, &from_model) || !unit_square_to(image, &from_image)) return false;
+  // Model -> unit square (the inverse, up to scale the adjugate) -> image.
+  const Eigen::Matrix3d to_unit = from_model.inverse();
+  *H = from_image * to_unit;
+  if (!H->allFinite() || std::abs((*H)(2, 2)) < 1e-300) return false;
+  *H /= (*H)(2, 2);
+  return H->allFinite();
 }
 
 std::array<Eigen::Vector2d, 4> square_corners(double side) {
