@@ -2,10 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstring>
 
 namespace cogbaxter::vision {
+
+namespace {
+
+// Bit k set where byte k of w (in memory order, little-endian) is non-zero.
+inline std::uint64_t nonzero_bits8(std::uint64_t w) {
+  constexpr std::uint64_t kLow7 = 0x7F7F7F7F7F7F7F7Full, kHigh = 0x8080808080808080ull;
+  const std::uint64_t high = (((w & kLow7) + kLow7) | w) & kHigh;  // 0x80 in non-zero bytes
+  // Gather the eight high bits into the top byte (bit 8k + 7 moves to bit 56 + k).
+  return (high * 0x0002040810204081ull) >> 56;
+}
+
+// The n lowest bits set, 0 <= n <= 64.
+inline std::uint64_t low_bits(int n) { return n >= 64 ? ~0ull : (1ull << n) - 1; }
+
+}  // namespace
 
 int BlobFinder::root(int i) {
   while (runs_[i].parent != i) {
@@ -22,28 +38,43 @@ void BlobFinder::find(const cv::Mat& image, const cv::Rect& roi) {
   for (int y = roi.y; y < roi.y + roi.height; ++y) {
     row_start_.push_back(static_cast<int>(runs_.size()));
     const std::uint8_t* row = image.ptr<std::uint8_t>(y);
-    int x = roi.x;
     const int end = roi.x + roi.width;
-    while (x < end) {
-      // Skip background 32, then 8 bytes at a time (most of an image is background).
-      while (x + 32 <= end) {
-        std::uint64_t word[4];
-        std::memcpy(word, row + x, 32);
-        if ((word[0] | word[1] | word[2] | word[3]) != 0) break;
-        x += 32;
+    // Runs from bit masks of 64 pixels at a time: a mask of 0 skips 64 background pixels, and
+    // each run costs a few bit operations instead of a branch per pixel.
+    int open = -1;  // start of a run that reaches the end of the previous chunk
+    for (int x = roi.x; x < end; x += 64) {
+      const int width = std::min(64, end - x);
+      std::uint64_t mask = 0;
+      if (width == 64) {
+        std::uint64_t words[8], any = 0;
+        std::memcpy(words, row + x, 64);
+        for (const std::uint64_t w : words) any |= w;
+        if (any == 0 && open < 0) continue;  // 64 background pixels
+        for (int k = 0; k < 8; ++k) mask |= nonzero_bits8(words[k]) << (8 * k);
+      } else {
+        for (int k = 0; k < width; ++k) mask |= static_cast<std::uint64_t>(row[x + k] != 0) << k;
       }
-      while (x + 8 <= end) {
-        std::uint64_t word;
-        std::memcpy(&word, row + x, 8);
-        if (word != 0) break;
-        x += 8;
+      int bit = 0;
+      while (bit < width) {
+        const std::uint64_t ahead = mask >> bit;  // bits from `bit` on
+        if (open < 0) {
+          if (ahead == 0) break;
+          bit += __builtin_ctzll(ahead);
+          open = x + bit;
+          continue;
+        }
+        // Inside a run: it ends at the next zero bit, unless that is past the chunk.
+        const std::uint64_t gaps = ~ahead & low_bits(width - bit);
+        if (gaps == 0) break;
+        bit += __builtin_ctzll(gaps);
+        const int index = static_cast<int>(runs_.size());
+        runs_.push_back({y, open, x + bit, index});
+        open = -1;
       }
-      while (x < end && row[x] == 0) ++x;
-      if (x == end) break;
-      const int x0 = x;
-      while (x < end && row[x] != 0) ++x;
+    }
+    if (open >= 0) {
       const int index = static_cast<int>(runs_.size());
-      runs_.push_back({y, x0, x, index});
+      runs_.push_back({y, open, end, index});
     }
   }
   row_start_.push_back(static_cast<int>(runs_.size()));
@@ -106,30 +137,36 @@ void BlobFinder::trace_inside(const cv::Mat& image, const Blob& blob,
                               std::vector<cv::Point>* boundary) {
   const std::uint8_t* data = image.ptr<std::uint8_t>();
   const std::ptrdiff_t step = static_cast<std::ptrdiff_t>(image.step[0]);
-  std::ptrdiff_t offset[16];
-  for (int k = 0; k < 16; ++k) offset[k] = kDx[k] + kDy[k] * step;
+  std::ptrdiff_t offset[8];
+  for (int k = 0; k < 8; ++k) offset[k] = kDx[k] + kDy[k] * step;
   boundary->clear();
-  const cv::Point start = blob.start;
-  boundary->push_back(start);
-  cv::Point current = start;
-  const std::uint8_t* p = data + start.y * step + start.x;
+  // The position is kept in two ints (not a cv::Point updated field by field and then copied
+  // whole, which stalls store forwarding at every step).
+  const int x0 = blob.start.x, y0 = blob.start.y;
+  int x = x0, y = y0;
+  boundary->emplace_back(x, y);
+  const std::uint8_t* p = data + y0 * step + x0;
   int back = 4;  // entering the start pixel from the west
   int first = -1;  // the direction of the first move
   const std::size_t limit = 4 * static_cast<std::size_t>(blob.area) + 8;
   while (boundary->size() < limit) {
-    int d = back + 1;
-    while (d <= back + 8 && p[offset[d]] == 0) ++d;
-    if (d > back + 8) return;  // a single pixel
-    d &= 7;
+    // The eight neighbours as bits, twice over, so that the first foreground one after
+    // `back` (clockwise) is a count of trailing zeros rather than a loop of branches.
+    unsigned around = 0;
+    for (int k = 0; k < 8; ++k) around |= static_cast<unsigned>(p[offset[k]] != 0) << k;
+    const unsigned ahead = ((around | around << 8) >> (back + 1)) & 0xFFu;
+    if (ahead == 0) return;  // a single pixel
+    const int d = (back + 1 + __builtin_ctz(ahead)) & 7;
+    const bool at_start = x == x0 && y == y0;
     // Stop on re-entering the start the way the trace first left it (Jacob's criterion).
-    if (current == start && first >= 0 && d == first) break;
+    if (at_start && first >= 0 && d == first) break;
     if (first < 0) first = d;
     p += offset[d];
-    current.x += kDx[d];
-    current.y += kDy[d];
+    x += kDx[d];
+    y += kDy[d];
     back = kBack[d];
-    if (current == start) continue;
-    boundary->push_back(current);
+    if (x == x0 && y == y0) continue;
+    boundary->emplace_back(x, y);
   }
 }
 
@@ -184,7 +221,8 @@ bool quadrilateral_of(const std::vector<cv::Point>& boundary, double tolerance, 
     int best = 0;
     double best_d = -1.0;
     for (int i = 0; i < n; ++i) {
-      const double d = (p[i].x - cx) * (p[i].x - cx) + (p[i].y - cy) * (p[i].y - cy);
+      const double dx = p[i].x - cx, dy = p[i].y - cy;
+      const double d = dx * dx + dy * dy;
       if (d > best_d) best_d = d, best = i;
     }
     return best;
@@ -194,17 +232,17 @@ bool quadrilateral_of(const std::vector<cv::Point>& boundary, double tolerance, 
   // The point of the chain from index `from` forwards to `to` farthest from their chord, and
   // that distance.
   auto farthest_off = [&](int from, int to, double* distance) {
-    const double ux = p[to].x - p[from].x, uy = p[to].y - p[from].y;
-    const double length = std::hypot(ux, uy);
+    const long ux = p[to].x - p[from].x, uy = p[to].y - p[from].y;
     int best = from;
-    double best_d = 0.0;
+    long best_cross = 0;  // twice the triangle's area: exact, in integers
     const int end = to > from ? to : to + n;
     for (int k = from + 1; k < end; ++k) {
       const int i = k < n ? k : k - n;
-      const double d = std::abs(ux * (p[i].y - p[from].y) - uy * (p[i].x - p[from].x));
-      if (d > best_d) best_d = d, best = i;
+      const long cross = std::labs(ux * (p[i].y - p[from].y) - uy * (p[i].x - p[from].x));
+      if (cross > best_cross) best_cross = cross, best = i;
     }
-    *distance = length > 0.0 ? best_d / length : 0.0;
+    const double length = std::sqrt(static_cast<double>(ux * ux + uy * uy));
+    *distance = length > 0.0 ? best_cross / length : 0.0;
     return best;
   };
   // Douglas-Peucker from a and c, splitting chains while a point lies more than eps off its

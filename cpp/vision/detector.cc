@@ -567,27 +567,26 @@ bool Detector::fit_sides(const std::array<Eigen::Vector2d, 4>& corners, const Ed
       const int n = std::min(extent_v, centre + half + 2) - v0;
       if (u < 0 || u >= extent_u || n < 5) continue;  // off the frame
       const std::uint8_t* p = columns ? data + v0 * row_step + u : data + u * row_step + v0;
-      int profile[kMaxSteps];
-      for (int i = 0; i < n; ++i) profile[i] = p[i * stride];
       // The wanted step rises away from the ring: outwards for the ring's outer edge (dark
       // ring, light paper outside), inwards for its inner edge. Of the strong steps, the one
       // nearest the expected place: the face's edge, what lies beyond it or the glyph can
-      // step as much or more, but a few pixels further off.
-      int gradient[kMaxSteps];
-      for (int i = 1; i + 1 < n; ++i) gradient[i] = sign * (profile[i + 1] - profile[i - 1]);
-      int best = -1, best_distance = n;
+      // step as much or more, but a few pixels further off. The gradient (over two pixels)
+      // is taken on the fly, straight from the frame.
+      auto gradient_at = [&](int i) { return sign * (p[(i + 1) * stride] - p[(i - 1) * stride]); };
+      int before = gradient_at(1), here = gradient_at(2);
+      int best = -1, best_distance = n, g0 = 0, g1 = 0, g2 = 0;
       for (int i = 2; i + 2 < n; ++i) {  // peaks with both neighbours, for the sub-pixel fit
-        const bool peak = gradient[i] >= threshold && gradient[i] >= gradient[i - 1] &&
-                          gradient[i] >= gradient[i + 1];
-        const int distance = std::abs(v0 + i - centre);
-        if (peak && (distance < best_distance ||
-                     (distance == best_distance && gradient[i] > gradient[best]))) {
-          best = i;
-          best_distance = distance;
+        const int after = gradient_at(i + 1);
+        if (here >= threshold && here >= before && here >= after) {
+          const int distance = std::abs(v0 + i - centre);
+          if (distance < best_distance || (distance == best_distance && here > g1)) {
+            best = i, best_distance = distance, g0 = before, g1 = here, g2 = after;
+          }
         }
+        before = here;
+        here = after;
       }
       if (best < 0) continue;  // no edge
-      const double g0 = gradient[best - 1], g1 = gradient[best], g2 = gradient[best + 1];
       const double curvature = g0 - 2 * g1 + g2;
       const double offset = curvature < 0 ? std::clamp(0.5 * (g0 - g2) / curvature, -0.5, 0.5) : 0.0;
       const double v = v0 + best + offset;

@@ -1,6 +1,7 @@
 #include "vision/image_kernels.h"
 
 #include <algorithm>
+#include <cstring>
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define COGBAXTER_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
@@ -22,7 +23,12 @@ COGBAXTER_KERNEL
 void decimate2_row(const std::uint8_t* __restrict a, const std::uint8_t* __restrict b,
                    int out_width, std::uint8_t* __restrict out) {
   for (int x = 0; x < out_width; ++x) {
-    const unsigned sum = a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1];
+    // Each pair of bytes as one little-endian 16-bit word: its two bytes add up without
+    // shuffles, which vectorises far better than four byte loads.
+    std::uint16_t pa, pb;
+    std::memcpy(&pa, a + 2 * x, 2);
+    std::memcpy(&pb, b + 2 * x, 2);
+    const unsigned sum = (pa & 0xFFu) + (pa >> 8) + (pb & 0xFFu) + (pb >> 8);
     out[x] = static_cast<std::uint8_t>((sum + 2) >> 2);
   }
 }
