@@ -146,7 +146,7 @@ class Detector {
                                 const Eigen::Vector3d* up_Camera = nullptr);
 
  private:
-  static constexpr int kMaxSteps = 48;  // edge search samples along a normal
+  static constexpr int kMaxSteps = 48;  // edge search samples across a side
 
   struct Candidate {
     std::array<Eigen::Vector2d, 4> corners;  // full-resolution pixels, clockwise
@@ -159,9 +159,7 @@ class Detector {
 
   // How one pass of fit_sides looks for an edge.
   struct EdgeSearch {
-    double reach;     // pixels either side of the given side
-    double step;      // between samples along the normal, pixels
-    int taps;         // samples averaged along the side at each step (1 or 3)
+    double reach;     // pixels either side of the given side, along its normal
     int points;       // at most this many edge points per side
     double polarity;  // +1: the step rises outwards (outer edge), -1: falls (inner edge)
     bool normalized;  // fit in normalised coordinates (else pixels, and return pixels)
@@ -173,7 +171,8 @@ class Detector {
   // Normalised coordinates of a pixel, from the table when the camera has distortion.
   Eigen::Vector2d undistort(const Eigen::Vector2d& pixel) const;
   // Samples the ring and the paper on both sides of it through a label-to-pixel homography,
-  // per_side points on each side of each band; sets ink_level_ and paper_level_ (medians).
+  // per_side points on each side of each band; sets ink_level_ and paper_level_ (medians),
+  // ring_max_ and paper_min_.
   void sample_bands(const Eigen::Matrix3d& label_to_pixel, int per_side);
   // Locates an edge of the ring along each side of the quadrilateral `corners` (pixels) as
   // `search` says; returns the corners (intersections of the fitted lines) in normalised
@@ -183,7 +182,7 @@ class Detector {
   bool refine(const Candidate& candidate, Detection* detection);
   bool reject(const Candidate& candidate, Rejection why);
   // Bilinear sample of the frame at (x, y), clamped at the border unless inside_.
-  float sample(double x, double y) const;
+  float sample(float x, float y) const;
 
   CameraModel camera_;
   DetectorConfig config_;
@@ -197,17 +196,16 @@ class Detector {
   cv::Mat binary_;
   std::vector<std::uint8_t> tile_min_, tile_max_, tile_thr_, column_min_, column_max_;
   std::vector<std::uint8_t> spread_min_, spread_max_;
-  std::vector<int> tile_group_, tile_stack_;
   std::vector<double> undistorted_;  // normalised x, y on a grid of pixels (distortion only)
   int undistort_columns_ = 0, undistort_rows_ = 0;
   BlobFinder blob_finder_;
   std::vector<cv::Point> boundary_;
-  std::vector<cv::Point> polygon_;
   std::vector<Candidate> candidates_;
   std::vector<Detection> found_;
-  std::vector<float> cells_, ring_, paper_, residuals_, sorted_;
+  std::vector<float> cells_, residuals_, sorted_;
   std::vector<Eigen::Vector2d> edge_points_;
   double ink_level_ = 0.0, paper_level_ = 0.0;
+  float ring_max_ = 0.0f, paper_min_ = 0.0f;  // the lightest ring and darkest paper sample
   const Eigen::Vector3d* up_Camera_ = nullptr;  // during detect(): the caller's up, if any
   bool inside_ = false;  // during refine(): the candidate's label lies well inside the frame
   DetectorStatistics statistics_;

@@ -1,6 +1,7 @@
 #include "vision/image_kernels.h"
 
 #include <algorithm>
+#include <cstring>
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define COGBAXTER_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
@@ -22,7 +23,12 @@ COGBAXTER_KERNEL
 void decimate2_row(const std::uint8_t* __restrict a, const std::uint8_t* __restrict b,
                    int out_width, std::uint8_t* __restrict out) {
   for (int x = 0; x < out_width; ++x) {
-    const unsigned sum = a[2 * x] + a[2 * x + 1] + b[2 * x] + b[2 * x + 1];
+    // Each pair of bytes as one little-endian 16-bit word: its two bytes add up without
+    // shuffles, which vectorises far better than four byte loads.
+    std::uint16_t pa, pb;
+    std::memcpy(&pa, a + 2 * x, 2);
+    std::memcpy(&pb, b + 2 * x, 2);
+    const unsigned sum = (pa & 0xFFu) + (pa >> 8) + (pb & 0xFFu) + (pb >> 8);
     out[x] = static_cast<std::uint8_t>((sum + 2) >> 2);
   }
 }
@@ -33,6 +39,45 @@ void min_max_accumulate(const std::uint8_t* __restrict row, int n, std::uint8_t*
   for (int x = 0; x < n; ++x) {
     lo[x] = std::min(lo[x], row[x]);
     hi[x] = std::max(hi[x], row[x]);
+  }
+}
+
+COGBAXTER_KERNEL
+void min_max_groups4(const std::uint8_t* __restrict col_lo, const std::uint8_t* __restrict col_hi,
+                     int groups, std::uint8_t* __restrict lo, std::uint8_t* __restrict hi) {
+  for (int t = 0; t < groups; ++t) {
+    const std::uint8_t* a = col_lo + 4 * t;
+    const std::uint8_t* b = col_hi + 4 * t;
+    lo[t] = std::min(std::min(a[0], a[1]), std::min(a[2], a[3]));
+    hi[t] = std::max(std::max(b[0], b[1]), std::max(b[2], b[3]));
+  }
+}
+
+COGBAXTER_KERNEL
+void min_max_spread3(const std::uint8_t* __restrict in_lo, const std::uint8_t* __restrict in_hi,
+                     int n, std::uint8_t* __restrict lo, std::uint8_t* __restrict hi) {
+  lo[0] = std::min(in_lo[0], in_lo[1]);
+  hi[0] = std::max(in_hi[0], in_hi[1]);
+  for (int x = 1; x + 1 < n; ++x) {
+    // On values, not the references std::min returns: that keeps the loop branch-free.
+    const std::uint8_t a = in_lo[x - 1], b = in_lo[x], c = in_lo[x + 1];
+    const std::uint8_t d = in_hi[x - 1], e = in_hi[x], f = in_hi[x + 1];
+    const std::uint8_t ab = a < b ? a : b, de = d > e ? d : e;
+    lo[x] = ab < c ? ab : c;
+    hi[x] = de > f ? de : f;
+  }
+  lo[n - 1] = std::min(in_lo[n - 2], in_lo[n - 1]);
+  hi[n - 1] = std::max(in_hi[n - 2], in_hi[n - 1]);
+}
+
+COGBAXTER_KERNEL
+void min3_max3(const std::uint8_t* __restrict lo_a, const std::uint8_t* __restrict lo_b,
+               const std::uint8_t* __restrict lo_c, const std::uint8_t* __restrict hi_a,
+               const std::uint8_t* __restrict hi_b, const std::uint8_t* __restrict hi_c, int n,
+               std::uint8_t* __restrict lo, std::uint8_t* __restrict hi) {
+  for (int x = 0; x < n; ++x) {
+    lo[x] = std::min(std::min(lo_a[x], lo_b[x]), lo_c[x]);
+    hi[x] = std::max(std::max(hi_a[x], hi_b[x]), hi_c[x]);
   }
 }
 
