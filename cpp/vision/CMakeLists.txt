@@ -9,6 +9,7 @@ add_library(cogbaxter_vision STATIC
   renderer.cc
   raster_kernels.cc
   sensor_noise.cc
+  shading.cc
   square_pose.cc
   wood_texture.cc
 )
@@ -17,5 +18,5 @@ target_link_libraries(cogbaxter_vision PUBLIC Eigen3::Eigen cogbaxter::opencv
                                        PRIVATE cogbaxter::warnings)
 # The per-pixel kernels clamp with min/max; these flags (their inputs are finite by
 # construction) let the compiler turn those into vector min/max instructions.
-set_source_files_properties(raster_kernels.cc PROPERTIES
+set_source_files_properties(raster_kernels.cc shading.cc PROPERTIES
   COMPILE_OPTIONS "-ffinite-math-only;-fno-signed-zeros;-fno-math-errno")

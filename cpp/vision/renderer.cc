@@ -19,6 +19,9 @@ namespace cogbaxter::vision {
 
 namespace {
 
+// Bytes of a wood face's tint table: 256 texture levels x 4 (three channels and padding).
+constexpr std::size_t kTintBytes = 1024;
+
 // Nothing nearer than this is drawn: it keeps projected coordinates of faces that reach behind
 // the camera (a table under a low camera) within a few thousand pixels.
 constexpr double kNearPlane = 0.01;
@@ -154,8 +157,8 @@ Renderer::Renderer(const CameraModel& camera, bool color)
   }
   const std::size_t ideal = static_cast<std::size_t>(ideal_width_) * ideal_height_;
   depth_.assign(ideal, 0.0f);
-  ids_.assign(ideal, kernels::kNoFace);
-  row_ids_.resize(width_);
+  ids_.assign(ideal + kernels::kIdPadding, kernels::kNoFace);
+  row_ids_.resize(width_ + kernels::kIdPadding);
   row_y_.resize(width_);
   row_u_.resize(width_);
   row_v_.resize(width_);
@@ -219,6 +222,10 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
   const double scale = 255.0 * options.brightness;
 
   if (faces_.size() < kFacesPerBox * scene.count) faces_.resize(kFacesPerBox * scene.count);
+  std::size_t tables = 0;
+  for (std::size_t i = 0; i < scene.count; ++i) tables += static_cast<BoxKind>(scene.kind[i]) == BoxKind::kTable;
+  if (tints_.size() < kTintBytes * kFacesPerBox * tables) tints_.resize(kTintBytes * kFacesPerBox * tables);
+  std::size_t tinted = 0;
   std::fill(depth_.begin(), depth_.end(), 0.0f);
   std::fill(ids_.begin(), ids_.end(), kernels::kNoFace);
 
@@ -269,7 +276,7 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
       }
 
       const auto id = static_cast<kernels::FaceId>(kFacesPerBox * i + f);
-      Face& face = faces_[id];
+      kernels::ShadedFace& face = faces_[id];
       // Lambert with ambient, in the world frame where the lamp is.
       const Eigen::Vector3d n_W = R_WB.col(axes.normal_axis) * axes.normal_sign;
       const double lit = scale * (options.ambient + (1.0 - options.ambient) *
@@ -284,6 +291,7 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
       };
       const double colour[3] = {rgb[0] / 255.0, rgb[1] / 255.0, rgb[2] / 255.0};
       set_colour(face.base, colour);
+      for (int c = 0; c < channels_; ++c) face.flat[c] = to_byte(face.base[c]);
       for (int c = 0; c < 3; ++c) face.forms.W[c] = static_cast<float>(n[c]);
 
       const double extent_r = 2.0 * half[axes.right_axis];
@@ -297,7 +305,7 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
       const std::int32_t glyph = scene.glyphs[kFacesPerBox * i + f];
       if (kind == BoxKind::kBlock && glyph != 0) {  // checked printable by render()
         const double unit = std::min(extent_r, extent_u);
-        face.shading = Shading::kLabel;
+        face.shading = kernels::Shading::kLabel;
         set_uv(right, unit, 0.0, face.forms.U);
         set_uv(up, unit, 0.0, face.forms.V);
         set_colour(face.paper, label::kPaperRgb);
@@ -323,7 +331,7 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
         face.texture = atlas.level(glyph, level);
         face.texture_log2 = 7 - level;  // kSize = 128 = 2^7
       } else if (kind == BoxKind::kTable) {
-        face.shading = Shading::kWood;
+        face.shading = kernels::Shading::kWood;
         const int level = level_for(z_min / fx / WoodTexture::kTexelSize, WoodTexture::kLevels);
         const double unit = WoodTexture::kTexelSize * (1 << level);
         // A different part of the texture for each table, and a positive offset so texel
@@ -335,11 +343,16 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
         face.texture = wood.level(level);
         face.texture_log2 = WoodTexture::kWidthLog2 - level;
         face.texture_height_log2 = WoodTexture::kHeightLog2 - level;
+        // The tint: texture level t (a brightness factor t / 255) times the lit colour, in
+        // fixed point with 1/256 steps of gain per level.
+        std::uint8_t* tint = tints_.data() + kTintBytes * tinted++;
         for (int c = 0; c < channels_; ++c) {
-          face.gain[c] = static_cast<int>(std::lround(face.base[c] * 256.0 / 255.0));
+          const int gain = static_cast<int>(std::lround(face.base[c] * 256.0 / 255.0));
+          for (int t = 0; t < 256; ++t) tint[4 * t + c] = static_cast<std::uint8_t>(std::min((t * gain + 128) >> 8, 255));
         }
+        face.tint = tint;
       } else {
-        face.shading = Shading::kFlat;
+        face.shading = kernels::Shading::kFlat;
       }
 
       // Inverse depth over the ideal raster: 1/z = (n . d) / (n . p), d the pixel's ray.
@@ -348,105 +361,6 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
       const double C = (n.z() - n.x() * ideal_cx_ / fx - n.y() * ideal_cy_ / fy) / np;
       rasterize(projected, count, A, B, C, id);
     }
-  }
-}
-
-template <int kChannels>
-void Renderer::shade_run(const Face& face, const float* rx, const float* ry, int n,
-                         std::uint8_t* out) {
-  if (face.shading == Shading::kFlat) {
-    std::uint8_t value[kChannels];
-    for (int c = 0; c < kChannels; ++c) value[c] = to_byte(face.base[c]);
-    for (int k = 0; k < n; ++k) {
-      for (int c = 0; c < kChannels; ++c) out[k * kChannels + c] = value[c];
-    }
-    return;
-  }
-  if (face.shading == Shading::kWood) {
-    kernels::texel_indices(face.forms, rx, ry, n, face.texture_log2, face.texture_height_log2,
-                           row_index_.data());
-    kernels::shade_texels(face.texture, row_index_.data(), n, face.gain, kChannels, out);
-    return;
-  }
-  // Label: the ring and paper everywhere, then the glyph where it can be.
-  constexpr float kGlyphHalf = static_cast<float>(label::kGlyphBox / 2);
-  constexpr float kInvGlyph = static_cast<float>(1.0 / label::kGlyphBox);
-  float* u = row_u_.data();
-  float* v = row_v_.data();
-  float* paper = row_paper_.data();
-  float* ink = row_ink_.data();
-  kernels::face_uv(face.forms, rx, ry, n, u, v);
-  kernels::label_coverage(u, v, n, 1.0f / face.aa, paper, ink);
-  const int edge = 1 << face.texture_log2;
-  const int stride = edge + 2;  // the glyph level's zero frame
-  const float texels = static_cast<float>(edge);
-  const float reach = kGlyphHalf + face.aa;
-  for (int k = 0; k < n; ++k) {
-    if (std::abs(u[k]) >= reach || std::abs(v[k]) >= reach) continue;
-    // Bilinear ink coverage; texel centres at (i + 0.5) / edge, row 0 at the glyph's top.
-    // The clamp keeps lookups on the level's zero frame.
-    const float tx = std::clamp((u[k] * kInvGlyph + 0.5f) * texels - 0.5f, -1.0f, texels - 0.001f);
-    const float ty = std::clamp((0.5f - v[k] * kInvGlyph) * texels - 0.5f, -1.0f, texels - 0.001f);
-    const int x0 = static_cast<int>(std::floor(tx)), y0 = static_cast<int>(std::floor(ty));
-    const float ax = tx - x0, ay = ty - y0;
-    const std::uint8_t* t0 = face.texture + y0 * stride + x0;
-    const std::uint8_t* t1 = t0 + stride;
-    const float top = t0[0] + (t0[1] - t0[0]) * ax;
-    const float bottom = t1[0] + (t1[1] - t1[0]) * ax;
-    ink[k] = std::max(ink[k], (top + (bottom - top) * ay) * (1.0f / 255.0f));
-  }
-  for (int c = 0; c < kChannels; ++c) {
-    kernels::blend_label(paper, ink, n, face.base[c], face.paper[c], face.ink[c], out + c, kChannels);
-  }
-}
-
-template <int kChannels>
-void Renderer::shade(std::uint8_t* out, const RenderOptions& options, NoiseStream* noise) {
-  std::uint8_t background[kChannels];
-  if (kChannels == 3) {
-    for (int c = 0; c < 3; ++c) {
-      background[c] = to_byte(static_cast<float>(options.background[c] * options.brightness));
-    }
-  } else {
-    const double grey = kLuma[0] * options.background[0] + kLuma[1] * options.background[1] +
-                        kLuma[2] * options.background[2];
-    background[0] = to_byte(static_cast<float>(grey * options.brightness));
-  }
-  for (int y = 0; y < height_; ++y) {
-    const std::size_t row = static_cast<std::size_t>(y) * width_;
-    const kernels::FaceId* ids;
-    const float* rx;
-    const float* ry;
-    if (distorted_) {
-      for (std::int32_t r = gather_row_start_[y]; r < gather_row_start_[y + 1]; ++r) {
-        const GatherRun& run = gather_runs_[r];
-        std::memcpy(row_ids_.data() + run.x, ids_.data() + run.source,
-                    static_cast<std::size_t>(run.length) * sizeof(kernels::FaceId));
-      }
-      ids = row_ids_.data();
-      rx = ray_x_.data() + row;
-      ry = ray_y_.data() + row;
-    } else {
-      ids = ids_.data() + row;
-      std::fill(row_y_.begin(), row_y_.end(), ray_y_[y]);
-      rx = ray_x_.data();
-      ry = row_y_.data();
-    }
-    std::uint8_t* line = out + row * kChannels;
-    int x = 0;
-    while (x < width_) {
-      const kernels::FaceId id = ids[x];
-      const int end = x + kernels::run_length(ids + x, width_ - x);
-      if (id == kernels::kNoFace) {
-        for (int k = x; k < end; ++k) {
-          for (int c = 0; c < kChannels; ++c) line[k * kChannels + c] = background[c];
-        }
-      } else {
-        shade_run<kChannels>(faces_[id], rx + x, ry + x, end - x, line + x * kChannels);
-      }
-      x = end;
-    }
-    if (noise != nullptr) noise->add(line);
   }
 }
 
@@ -480,11 +394,38 @@ void Renderer::render(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& 
   const std::size_t row_bytes = static_cast<std::size_t>(width_) * channels_;
   NoiseStream noise(options.noise_sigma, options.seed, row_bytes);
   const bool blur = options.blur_sigma > 0.0;
-  if (channels_ == 3) {
-    shade<3>(out, options, blur ? nullptr : &noise);
-  } else {
-    shade<1>(out, options, blur ? nullptr : &noise);
+  kernels::ShadeJob job;
+  job.width = width_;
+  job.height = height_;
+  job.channels = channels_;
+  job.ids = ids_.data();
+  job.ideal_width = ideal_width_;
+  if (distorted_) {
+    job.runs = gather_runs_.data();
+    job.row_start = gather_row_start_.data();
   }
+  job.ray_x = ray_x_.data();
+  job.ray_y = ray_y_.data();
+  job.faces = faces_.data();
+  if (channels_ == 3) {
+    for (int c = 0; c < 3; ++c) {
+      job.background[c] = to_byte(static_cast<float>(options.background[c] * options.brightness));
+    }
+  } else {
+    const double grey = kLuma[0] * options.background[0] + kLuma[1] * options.background[1] +
+                        kLuma[2] * options.background[2];
+    job.background[0] = to_byte(static_cast<float>(grey * options.brightness));
+  }
+  job.noise = blur || options.noise_sigma <= 0.0 ? nullptr : &noise;
+  job.out = out;
+  job.row_ids = row_ids_.data();
+  job.row_y = row_y_.data();
+  job.row_u = row_u_.data();
+  job.row_v = row_v_.data();
+  job.row_paper = row_paper_.data();
+  job.row_ink = row_ink_.data();
+  job.row_index = row_index_.data();
+  kernels::shade_frame(job);
   if (blur) {
     cv::Mat image(height_, width_, CV_8UC(channels_), out);
     cv::GaussianBlur(image, image, cv::Size(0, 0), options.blur_sigma, options.blur_sigma,

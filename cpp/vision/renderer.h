@@ -26,6 +26,7 @@
 #include "vision/box_scene.h"
 #include "vision/camera.h"
 #include "vision/raster_kernels.h"
+#include "vision/shading.h"
 #include "vision/sensor_noise.h"
 
 namespace cogbaxter::vision {
@@ -79,32 +80,10 @@ class Renderer {
   void face_ids(std::int32_t* out) const;
 
  private:
-  enum class Shading : std::uint8_t { kFlat, kLabel, kWood };
-
-  // Everything the shading pass needs about one visible face; u and v of a pixel whose
-  // undistorted ray is d = (x, y, 1) are (d.U)/(d.W) and (d.V)/(d.W).
-  struct Face {
-    kernels::FaceForms forms;
-    Shading shading;
-    float base[3];   // lit colour: flat faces, and the block colour around a label
-    float paper[3];  // lit label paper
-    float ink[3];    // lit label ink
-    int gain[3];     // wood: lit tint per channel, 1/256 units per texture level
-    float aa;        // label units per pixel: the width of anti-aliased edges
-    const std::uint8_t* texture;  // glyph mip level (label) or wood mip level
-    int texture_log2;             // log2 of the level's width (wood) or edge (glyph)
-    int texture_height_log2;
-  };
-
   void setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& scene,
                    const RenderOptions& options);
   void rasterize(const Eigen::Vector2d* vertices, int count, double A, double B, double C,
                  kernels::FaceId id);
-  // Shades every row into `out`; adds the sensor noise row by row when `noise` is given.
-  template <int kChannels>
-  void shade(std::uint8_t* out, const RenderOptions& options, NoiseStream* noise);
-  template <int kChannels>
-  void shade_run(const Face& face, const float* rx, const float* ry, int n, std::uint8_t* out);
 
   CameraModel camera_;
   int channels_;
@@ -121,18 +100,14 @@ class Renderer {
   std::vector<kernels::FaceId> ids_;   // face id, kNoFace = nothing
   std::vector<std::int32_t> gather_;   // output pixel -> ideal pixel (distorted only)
   // The gather as runs of output pixels that read consecutive ideal pixels (the lens bends
-  // rows only slowly): one copy per run instead of a lookup per pixel.
-  struct GatherRun {
-    std::int32_t x;       // first output pixel of the run in its row
-    std::int32_t source;  // its ideal pixel
-    std::int32_t length;
-  };
-  std::vector<GatherRun> gather_runs_;
+  // rows only slowly), for the shading pass.
+  std::vector<kernels::GatherRun> gather_runs_;
   std::vector<std::int32_t> gather_row_start_;  // each output row's first run, plus an end
   std::vector<float> ray_x_;           // undistorted x per output pixel (distorted) or column
   std::vector<float> ray_y_;           // undistorted y per output pixel (distorted) or row
   // Per-frame scratch.
-  std::vector<Face> faces_;            // indexed by face id
+  std::vector<kernels::ShadedFace> faces_;  // indexed by face id
+  std::vector<std::uint8_t> tints_;         // the wood faces' tint tables, 1 KiB each
   std::vector<kernels::FaceId> row_ids_;
   std::vector<float> row_y_;
   std::vector<float> row_u_, row_v_, row_paper_, row_ink_;

@@ -1,0 +1,83 @@
+#pragma once
+// The renderer's shading pass: turns the visibility raster's face ids into output pixels, row
+// by row, and adds the sensor noise while each row is still in cache. One call shades a whole
+// frame, so the choice between the baseline and the AVX2 build (GCC target_clones, made by the
+// CPU at load time) is made once per frame rather than once per run of pixels, and the
+// per-face loops are inlined into it.
+
+#include <cstdint>
+
+#include "vision/raster_kernels.h"
+#include "vision/sensor_noise.h"
+
+namespace cogbaxter::vision::kernels {
+
+/// How a visible face is drawn.
+enum class Shading : std::uint8_t { kFlat, kLabel, kWood };
+
+/// Everything the shading pass needs about one visible face; colours are lit (brightness,
+/// Lambert and ambient applied), in grey levels, one value per output channel.
+struct ShadedFace {
+  FaceForms forms;        ///< u, v of the face as ratios of linear forms in the ray
+  Shading shading;
+  std::uint8_t flat[3];   ///< flat faces: the rounded colour
+  float base[3];          ///< label: the block's colour around the label
+  float paper[3];         ///< label: the lit paper
+  float ink[3];           ///< label: the lit ink
+  float aa;               ///< label: label units per pixel, the width of anti-aliased edges
+  /// Glyph mip level (label, framed, 2^texture_log2 texels a side) or wood mip level (tiled,
+  /// 2^texture_log2 x 2^texture_height_log2 texels).
+  const std::uint8_t* texture;
+  int texture_log2;
+  int texture_height_log2;
+  /// Wood: texel value -> lit output bytes (4 per value; the channels, then padding).
+  const std::uint8_t* tint;
+};
+
+/// Output pixels [x, x + length) of a row read the consecutive ideal pixels from `source` on.
+struct GatherRun {
+  std::int32_t x;
+  std::int32_t source;
+  std::int32_t length;
+};
+
+/// Ids the shading pass may read past the visibility raster and write past its row of ids.
+constexpr int kIdPadding = 16;
+
+/// One frame's shading: inputs, output and the row scratch (all owned by the caller).
+struct ShadeJob {
+  int width = 0;
+  int height = 0;
+  int channels = 1;                  ///< 1 (grey) or 3 (RGB)
+  /// The visibility raster: face id per ideal pixel, rows `ideal_width` apart, followed by at
+  /// least kIdPadding readable ids.
+  const FaceId* ids = nullptr;
+  int ideal_width = 0;
+  /// With lens distortion: the gather from output to ideal pixels as runs, `row_start[y]` to
+  /// `row_start[y + 1]` for row y, and each output pixel's undistorted ray (x, y, 1) in
+  /// `ray_x`, `ray_y` (width x height). Without (`runs` null): the ideal raster is the output
+  /// raster, `ray_x` holds each column's x and `ray_y` each row's y.
+  const GatherRun* runs = nullptr;
+  const std::int32_t* row_start = nullptr;
+  const float* ray_x = nullptr;
+  const float* ray_y = nullptr;
+  const ShadedFace* faces = nullptr;  ///< indexed by face id
+  std::uint8_t background[3] = {0, 0, 0};
+  /// Sensor noise added to each row once shaded, in order (none if null).
+  NoiseStream* noise = nullptr;
+  std::uint8_t* out = nullptr;       ///< height x width x channels bytes
+  /// Scratch of at least `width` elements each (rows of ids, rays and per-pixel terms);
+  /// `row_ids` has kIdPadding more.
+  FaceId* row_ids = nullptr;
+  float* row_y = nullptr;
+  float* row_u = nullptr;
+  float* row_v = nullptr;
+  float* row_paper = nullptr;
+  float* row_ink = nullptr;
+  std::int32_t* row_index = nullptr;
+};
+
+/// Shades every row of the job's frame into `out` (grey when channels is 1, else RGB).
+void shade_frame(const ShadeJob& job);
+
+}  // namespace cogbaxter::vision::kernels
