@@ -42,7 +42,8 @@ std::vector<std::uint8_t> rasterize(std::int32_t code_point) {
   cv::Mat box(big, big, CV_8UC1, cv::Scalar(0));
   fitted.copyTo(box(cv::Rect((big - w) / 2, (big - h) / 2, w, h)));
 
-  std::vector<std::uint8_t> mips(static_cast<std::size_t>(glyph_level_offset(GlyphAtlas::kLevels)), 0);
+  std::vector<std::uint8_t> mips(
+      static_cast<std::size_t>(glyph_level_offset(GlyphAtlas::kLevels) + GlyphAtlas::kPadding), 0);
   cv::Mat level0(GlyphAtlas::kSize, GlyphAtlas::kSize, CV_8UC1,
                  mips.data() + GlyphAtlas::level_stride(0) + 1, GlyphAtlas::level_stride(0));
   cv::resize(box, level0, level0.size(), 0, 0, cv::INTER_AREA);

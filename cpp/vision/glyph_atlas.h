@@ -17,6 +17,8 @@ class GlyphAtlas {
   static constexpr int kSize = 128;
   /// Number of mip levels (128, 64, 32, 16, 8, 4).
   static constexpr int kLevels = 6;
+  /// Bytes after a glyph's last level.
+  static constexpr int kPadding = 3;
 
   /// Whether the font can draw a code point: printable ASCII except the space (33..126).
   static bool supported(std::int32_t code_point) { return code_point >= 33 && code_point <= 126; }
@@ -33,7 +35,8 @@ class GlyphAtlas {
   /// Mip level `level` of a glyph: n x n coverages (n = kSize >> level), row 0 at the top of
   /// the upright glyph, rows level_stride(level) apart. The level is framed by one texel of
   /// zero coverage on every side (indices -1 and n are valid), so bilinear lookups need no
-  /// bounds checks. nullptr if the glyph is not in the atlas.
+  /// bounds checks, and the levels are followed by kPadding bytes, so that a 32-bit read at
+  /// any texel stays inside (vector gathers). nullptr if the glyph is not in the atlas.
   const std::uint8_t* level(std::int32_t code_point, int level) const;
   static constexpr int level_stride(int level) { return (kSize >> level) + 2; }
 

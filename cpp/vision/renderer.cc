@@ -108,14 +108,14 @@ Renderer::Renderer(const CameraModel& camera, bool color)
     ideal_height_ = height_;
     ideal_cx_ = camera.cx();
     ideal_cy_ = camera.cy();
-    ray_x_.resize(width_);
+    ray_x_.resize(width_ + kernels::kRayPadding);
     ray_y_.resize(height_);
     for (int x = 0; x < width_; ++x) ray_x_[x] = static_cast<float>((x - camera.cx()) / fx);
     for (int y = 0; y < height_; ++y) ray_y_[y] = static_cast<float>((y - camera.cy()) / fy);
   } else {
     const std::size_t n = static_cast<std::size_t>(width_) * height_;
-    ray_x_.resize(n);
-    ray_y_.resize(n);
+    ray_x_.resize(n + kernels::kRayPadding);
+    ray_y_.resize(n + kernels::kRayPadding);
     double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x;
     double min_y = min_x, max_y = -min_x;
     for (int y = 0; y < height_; ++y) {
@@ -159,12 +159,13 @@ Renderer::Renderer(const CameraModel& camera, bool color)
   depth_.assign(ideal, 0.0f);
   ids_.assign(ideal + kernels::kIdPadding, kernels::kNoFace);
   row_ids_.resize(width_ + kernels::kIdPadding);
-  row_y_.resize(width_);
-  row_u_.resize(width_);
-  row_v_.resize(width_);
-  row_index_.resize(width_);
-  row_paper_.resize(width_);
-  row_ink_.resize(width_);
+  const std::size_t row = static_cast<std::size_t>(width_) + kernels::kRayPadding;
+  row_y_.resize(row);
+  row_u_.resize(row);
+  row_v_.resize(row);
+  row_index_.resize(row);
+  row_paper_.resize(row);
+  row_ink_.resize(row);
 }
 
 void Renderer::rasterize(const Eigen::Vector2d* v, int count, double A, double B, double C,
@@ -348,6 +349,7 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
         std::uint8_t* tint = tints_.data() + kTintBytes * tinted++;
         for (int c = 0; c < channels_; ++c) {
           const int gain = static_cast<int>(std::lround(face.base[c] * 256.0 / 255.0));
+          face.gain[c] = gain;
           for (int t = 0; t < 256; ++t) tint[4 * t + c] = static_cast<std::uint8_t>(std::min((t * gain + 128) >> 8, 255));
         }
         face.tint = tint;

@@ -7,6 +7,11 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// The AVX2 build of the pass (chosen at run time from the CPU) on x86-64 with GCC.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define COGBAXTER_AVX2_PASS 1
+#include <immintrin.h>
+#endif
 
 #include "vision/label.h"
 
@@ -55,12 +60,151 @@ COGBAXTER_INLINE void fill(std::uint8_t* __restrict out, int n, const std::uint8
   }
 }
 
+#if defined(COGBAXTER_AVX2_PASS)
+// Stores the low `count` (1 to 8) of eight bytes.
+__attribute__((target("avx2"))) inline void store_bytes(std::uint8_t* out, __m128i bytes, int count) {
+  if (count == 8) {
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out), bytes);
+  } else {
+    alignas(16) std::uint8_t staged[16];
+    _mm_store_si128(reinterpret_cast<__m128i*>(staged), bytes);
+    std::memcpy(out, staged, static_cast<std::size_t>(count));
+  }
+}
+
+__attribute__((target("avx2"))) inline __m256 clamp01(__m256 t) {
+  return _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
+}
+
+// Eight 32-bit lanes (each 0..255) as eight bytes.
+__attribute__((target("avx2"))) inline __m128i pack_bytes(__m256i lanes) {
+  const __m128i words =
+      _mm_packus_epi32(_mm256_castsi256_si128(lanes), _mm256_extracti128_si256(lanes, 1));
+  return _mm_packus_epi16(words, words);
+}
+
+// Grey wood, eight pixels at a time (the last block reads rays past the run: they are
+// padded): the texel indices as in shade_wood, the texels fetched by one gather (32-bit reads
+// at byte offsets, the level is padded by three bytes; the low byte kept) and tinted by the
+// face's gain.
+__attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, const float* rx,
+                                                      const float* ry, int n,
+                                                      std::uint8_t* out) {
+  const __m256 U0 = _mm256_set1_ps(face.forms.U[0]), U1 = _mm256_set1_ps(face.forms.U[1]);
+  const __m256 U2 = _mm256_set1_ps(face.forms.U[2]), V0 = _mm256_set1_ps(face.forms.V[0]);
+  const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
+  const __m256 W0 = _mm256_set1_ps(face.forms.W[0]), W1 = _mm256_set1_ps(face.forms.W[1]);
+  const __m256 W2 = _mm256_set1_ps(face.forms.W[2]), one = _mm256_set1_ps(1.0f);
+  const __m256i u_mask = _mm256_set1_epi32((1 << face.texture_log2) - 1);
+  const __m256i v_mask = _mm256_set1_epi32((1 << face.texture_height_log2) - 1);
+  const __m256i seven = _mm256_set1_epi32(7), byte = _mm256_set1_epi32(255);
+  const __m256i gain = _mm256_set1_epi32(face.gain[0]), half = _mm256_set1_epi32(128);
+  const __m128i tile_row_shift = _mm_cvtsi32_si128(face.texture_log2 - 3 + 6);
+  const int* texture = reinterpret_cast<const int*>(face.texture);
+  for (int k = 0; k < n; k += 8) {
+    const __m256 x = _mm256_loadu_ps(rx + k), y = _mm256_loadu_ps(ry + k);
+    const __m256 iw = _mm256_div_ps(one, _mm256_fmadd_ps(W0, x, _mm256_fmadd_ps(W1, y, W2)));
+    const __m256 uf = _mm256_mul_ps(_mm256_fmadd_ps(U0, x, _mm256_fmadd_ps(U1, y, U2)), iw);
+    const __m256 vf = _mm256_mul_ps(_mm256_fmadd_ps(V0, x, _mm256_fmadd_ps(V1, y, V2)), iw);
+    const __m256i u = _mm256_and_si256(_mm256_cvttps_epi32(uf), u_mask);
+    const __m256i v = _mm256_and_si256(_mm256_cvttps_epi32(vf), v_mask);
+    const __m256i tile = _mm256_or_si256(_mm256_sll_epi32(_mm256_srli_epi32(v, 3), tile_row_shift),
+                                         _mm256_slli_epi32(_mm256_srli_epi32(u, 3), 6));
+    const __m256i within = _mm256_or_si256(_mm256_slli_epi32(_mm256_and_si256(v, seven), 3),
+                                           _mm256_and_si256(u, seven));
+    const __m256i texel = _mm256_and_si256(
+        _mm256_i32gather_epi32(texture, _mm256_or_si256(tile, within), 1), byte);
+    const __m256i lit = _mm256_min_epi32(
+        _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(texel, gain), half), 8), byte);
+    store_bytes(out + k, pack_bytes(lit), std::min(8, n - k));
+  }
+}
+
+// A label run eight pixels at a time, as shade_label computes it: the paper and ink coverage
+// (with the glyph, by two gathers of texel pairs, in blocks that reach it) into `paper` and
+// `ink` (padded to whole blocks), and with `grey` the blended grey bytes.
+__attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, const float* rx,
+                                                  const float* ry, int n, float* paper,
+                                                  float* ink, std::uint8_t* grey) {
+  const __m256 U0 = _mm256_set1_ps(face.forms.U[0]), U1 = _mm256_set1_ps(face.forms.U[1]);
+  const __m256 U2 = _mm256_set1_ps(face.forms.U[2]), V0 = _mm256_set1_ps(face.forms.V[0]);
+  const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
+  const __m256 W0 = _mm256_set1_ps(face.forms.W[0]), W1 = _mm256_set1_ps(face.forms.W[1]);
+  const __m256 W2 = _mm256_set1_ps(face.forms.W[2]);
+  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f);
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
+  const __m256 inv_aa = _mm256_set1_ps(1.0f / face.aa);
+  const __m256 paper_half = _mm256_set1_ps(static_cast<float>(label::kPaper / 2));
+  const __m256 outer_half = _mm256_set1_ps(static_cast<float>(label::kRingOuter / 2));
+  const __m256 inner_half = _mm256_set1_ps(static_cast<float>(label::kRingInner / 2));
+  const __m256 reach = _mm256_set1_ps(static_cast<float>(label::kGlyphBox / 2) + face.aa);
+  const __m256 inv_glyph = _mm256_set1_ps(static_cast<float>(1.0 / label::kGlyphBox));
+  const int edge = 1 << face.texture_log2;
+  const int stride = edge + 2;  // the glyph level's zero frame
+  const __m256 texels = _mm256_set1_ps(static_cast<float>(edge));
+  const __m256 lowest = _mm256_set1_ps(-1.0f), highest = _mm256_set1_ps(edge - 0.001f);
+  const __m256 inv_255 = _mm256_set1_ps(1.0f / 255.0f), full = _mm256_set1_ps(255.0f);
+  const __m256i strides = _mm256_set1_epi32(stride), byte = _mm256_set1_epi32(255);
+  const int* texture = reinterpret_cast<const int*>(face.texture);
+  const __m256 base = _mm256_set1_ps(face.base[0]), paper_colour = _mm256_set1_ps(face.paper[0]);
+  const __m256 ink_colour = _mm256_set1_ps(face.ink[0]);
+  for (int k = 0; k < n; k += 8) {
+    const __m256 x = _mm256_loadu_ps(rx + k), y = _mm256_loadu_ps(ry + k);
+    const __m256 iw = _mm256_div_ps(one, _mm256_fmadd_ps(W0, x, _mm256_fmadd_ps(W1, y, W2)));
+    const __m256 u = _mm256_mul_ps(_mm256_fmadd_ps(U0, x, _mm256_fmadd_ps(U1, y, U2)), iw);
+    const __m256 v = _mm256_mul_ps(_mm256_fmadd_ps(V0, x, _mm256_fmadd_ps(V1, y, V2)), iw);
+    const __m256 d = _mm256_max_ps(_mm256_and_ps(u, abs_mask), _mm256_and_ps(v, abs_mask));
+    const __m256 p = clamp01(_mm256_fmadd_ps(_mm256_sub_ps(paper_half, d), inv_aa, half));
+    const __m256 a = clamp01(_mm256_fmadd_ps(_mm256_sub_ps(d, inner_half), inv_aa, half));
+    const __m256 b = clamp01(_mm256_fmadd_ps(_mm256_sub_ps(outer_half, d), inv_aa, half));
+    __m256 i = _mm256_mul_ps(a, b);
+    const __m256 near = _mm256_cmp_ps(d, reach, _CMP_LT_OQ);
+    if (_mm256_movemask_ps(near) != 0) {
+      const __m256 tx = _mm256_min_ps(_mm256_max_ps(_mm256_fmsub_ps(_mm256_fmadd_ps(u, inv_glyph, half), texels, half), lowest), highest);
+      const __m256 ty = _mm256_min_ps(_mm256_max_ps(_mm256_fmsub_ps(_mm256_fnmadd_ps(v, inv_glyph, half), texels, half), lowest), highest);
+      const __m256 fx = _mm256_floor_ps(tx), fy = _mm256_floor_ps(ty);
+      const __m256 ax = _mm256_sub_ps(tx, fx), ay = _mm256_sub_ps(ty, fy);
+      const __m256i offset = _mm256_add_epi32(
+          _mm256_mullo_epi32(_mm256_cvttps_epi32(fy), strides), _mm256_cvttps_epi32(fx));
+      // Pairs of texels (x0, x0 + 1) on rows y0 and y0 + 1; only lanes near the glyph read.
+      const __m256i mask = _mm256_castps_si256(near);
+      const __m256i row0 = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), texture, offset, mask, 1);
+      const __m256i row1 = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), texture,
+                                                        _mm256_add_epi32(offset, strides), mask, 1);
+      const __m256 t00 = _mm256_cvtepi32_ps(_mm256_and_si256(row0, byte));
+      const __m256 t01 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(row0, 8), byte));
+      const __m256 t10 = _mm256_cvtepi32_ps(_mm256_and_si256(row1, byte));
+      const __m256 t11 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(row1, 8), byte));
+      const __m256 top = _mm256_fmadd_ps(_mm256_sub_ps(t01, t00), ax, t00);
+      const __m256 bottom = _mm256_fmadd_ps(_mm256_sub_ps(t11, t10), ax, t10);
+      const __m256 glyph = _mm256_mul_ps(_mm256_fmadd_ps(_mm256_sub_ps(bottom, top), ay, top), inv_255);
+      i = _mm256_blendv_ps(i, _mm256_max_ps(i, glyph), near);
+    }
+    if (grey == nullptr) {
+      _mm256_storeu_ps(paper + k, p);
+      _mm256_storeu_ps(ink + k, i);
+      continue;
+    }
+    const __m256 surface = _mm256_fmadd_ps(_mm256_sub_ps(paper_colour, base), p, base);
+    const __m256 value = _mm256_add_ps(_mm256_fmadd_ps(_mm256_sub_ps(ink_colour, surface), i, surface), half);
+    const __m256i lanes = _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(value, zero), full));
+    store_bytes(grey + k, pack_bytes(lanes), std::min(8, n - k));
+  }
+}
+#endif
+
 // Wood: the texel under each pixel (nearest, in the mip level the face's footprint chose),
 // through the face's tint table.
-template <int kChannels>
+template <int kChannels, bool kAvx2>
 COGBAXTER_INLINE void shade_wood(const ShadedFace& face, const float* __restrict rx,
                                  const float* __restrict ry, int n,
                                  std::int32_t* __restrict index, std::uint8_t* __restrict out) {
+#if defined(COGBAXTER_AVX2_PASS)
+  if constexpr (kAvx2 && kChannels == 1) {
+    wood_grey_avx2(face, rx, ry, n, out);
+    return;
+  }
+#endif
   const float U0 = face.forms.U[0], U1 = face.forms.U[1], U2 = face.forms.U[2];
   const float V0 = face.forms.V[0], V1 = face.forms.V[1], V2 = face.forms.V[2];
   const float W0 = face.forms.W[0], W1 = face.forms.W[1], W2 = face.forms.W[2];
@@ -88,12 +232,38 @@ COGBAXTER_INLINE void shade_wood(const ShadedFace& face, const float* __restrict
   }
 }
 
+// The label's colours mixed by paper and ink coverage, rounded and saturated.
+template <int kChannels>
+COGBAXTER_INLINE void blend_label(const ShadedFace& face, const float* __restrict paper,
+                                  const float* __restrict ink, int n,
+                                  std::uint8_t* __restrict out) {
+  for (int c = 0; c < kChannels; ++c) {
+    const float base = face.base[c], paper_colour = face.paper[c], ink_colour = face.ink[c];
+    for (int k = 0; k < n; ++k) {
+      const float surface = base + (paper_colour - base) * paper[k];
+      const float value = surface + (ink_colour - surface) * ink[k] + 0.5f;
+      out[k * kChannels + c] = static_cast<std::uint8_t>(std::min(std::max(value, 0.0f), 255.0f));
+    }
+  }
+}
+
 // A label face: the block's colour, the paper and the ring everywhere (analytic coverage),
 // then the glyph (bilinear ink from the mip level) over the stretch of pixels that can reach it.
-template <int kChannels>
+template <int kChannels, bool kAvx2>
 COGBAXTER_INLINE void shade_label(const ShadedFace& face, const float* __restrict rx,
                                   const float* __restrict ry, int n, const ShadeJob& job,
                                   std::uint8_t* __restrict out) {
+#if defined(COGBAXTER_AVX2_PASS)
+  if constexpr (kAvx2) {
+    if constexpr (kChannels == 1) {
+      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, out);
+    } else {
+      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, nullptr);
+      blend_label<kChannels>(face, job.row_paper, job.row_ink, n, out);
+    }
+    return;
+  }
+#endif
   constexpr float kPaperHalf = static_cast<float>(label::kPaper / 2);
   constexpr float kOuterHalf = static_cast<float>(label::kRingOuter / 2);
   constexpr float kInnerHalf = static_cast<float>(label::kRingInner / 2);
@@ -123,12 +293,11 @@ COGBAXTER_INLINE void shade_label(const ShadedFace& face, const float* __restric
   }
   // The pixels that can see glyph ink lie between the first and the last within reach.
   const float reach = kGlyphHalf + face.aa;
-  int first = n, last = -1;
-  for (int k = 0; k < n; ++k) {
-    const bool near = std::max(std::abs(u[k]), std::abs(v[k])) < reach;
-    first = near ? std::min(first, k) : first;
-    last = near ? std::max(last, k) : last;
-  }
+  auto near = [&](int k) { return std::abs(u[k]) < reach && std::abs(v[k]) < reach; };
+  int first = 0;
+  while (first < n && !near(first)) ++first;
+  int last = n - 1;
+  while (last > first && !near(last)) --last;
   const int edge = 1 << face.texture_log2;
   const int stride = edge + 2;  // the glyph level's zero frame
   const float texels = static_cast<float>(edge);
@@ -146,17 +315,10 @@ COGBAXTER_INLINE void shade_label(const ShadedFace& face, const float* __restric
     const float bottom = t1[0] + (t1[1] - t1[0]) * ax;
     ink[k] = std::max(ink[k], (top + (bottom - top) * ay) * (1.0f / 255.0f));
   }
-  for (int c = 0; c < kChannels; ++c) {
-    const float base = face.base[c], paper_colour = face.paper[c], ink_colour = face.ink[c];
-    for (int k = 0; k < n; ++k) {
-      const float surface = base + (paper_colour - base) * paper[k];
-      const float value = surface + (ink_colour - surface) * ink[k] + 0.5f;
-      out[k * kChannels + c] = static_cast<std::uint8_t>(std::min(std::max(value, 0.0f), 255.0f));
-    }
-  }
+  blend_label<kChannels>(face, paper, ink, n, out);
 }
 
-template <int kChannels>
+template <int kChannels, bool kAvx2>
 COGBAXTER_INLINE void shade_span(const ShadeJob& job, FaceId id, const float* rx,
                                  const float* ry, int n, std::uint8_t* out) {
   if (id == kNoFace) {
@@ -169,15 +331,15 @@ COGBAXTER_INLINE void shade_span(const ShadeJob& job, FaceId id, const float* rx
       fill<kChannels>(out, n, face.flat);
       break;
     case Shading::kWood:
-      shade_wood<kChannels>(face, rx, ry, n, job.row_index, out);
+      shade_wood<kChannels, kAvx2>(face, rx, ry, n, job.row_index, out);
       break;
     case Shading::kLabel:
-      shade_label<kChannels>(face, rx, ry, n, job, out);
+      shade_label<kChannels, kAvx2>(face, rx, ry, n, job, out);
       break;
   }
 }
 
-template <int kChannels>
+template <int kChannels, bool kAvx2>
 COGBAXTER_INLINE void shade_rows(const ShadeJob& job) {
   const int width = job.width;
   for (int y = 0; y < job.height; ++y) {
@@ -211,25 +373,46 @@ COGBAXTER_INLINE void shade_rows(const ShadeJob& job) {
       if (base + 9 > width) changes &= (1u << (width - 1 - base)) - 1;  // ids past the row
       while (changes != 0) {
         const int x = base + __builtin_ctz(changes) + 1;
-        shade_span<kChannels>(job, ids[x0], rx + x0, ry + x0, x - x0, line + x0 * kChannels);
+        shade_span<kChannels, kAvx2>(job, ids[x0], rx + x0, ry + x0, x - x0, line + x0 * kChannels);
         x0 = x;
         changes &= changes - 1;
       }
     }
-    shade_span<kChannels>(job, ids[x0], rx + x0, ry + x0, width - x0, line + x0 * kChannels);
+    shade_span<kChannels, kAvx2>(job, ids[x0], rx + x0, ry + x0, width - x0, line + x0 * kChannels);
     if (job.noise != nullptr) job.noise->add(line);
+  }
+}
+
+
+#if defined(COGBAXTER_AVX2_PASS)
+__attribute__((target("arch=x86-64-v3"))) void shade_frame_avx2(const ShadeJob& job) {
+  if (job.channels == 3) {
+    shade_rows<3, true>(job);
+  } else {
+    shade_rows<1, true>(job);
+  }
+}
+#endif
+
+void shade_frame_baseline(const ShadeJob& job) {
+  if (job.channels == 3) {
+    shade_rows<3, false>(job);
+  } else {
+    shade_rows<1, false>(job);
   }
 }
 
 }  // namespace
 
-COGBAXTER_KERNEL
 void shade_frame(const ShadeJob& job) {
-  if (job.channels == 3) {
-    shade_rows<3>(job);
-  } else {
-    shade_rows<1>(job);
+#if defined(COGBAXTER_AVX2_PASS)
+  static const bool avx2 = __builtin_cpu_supports("x86-64-v3");
+  if (avx2) {
+    shade_frame_avx2(job);
+    return;
   }
+#endif
+  shade_frame_baseline(job);
 }
 
 }  // namespace cogbaxter::vision::kernels

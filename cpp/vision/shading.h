@@ -30,8 +30,10 @@ struct ShadedFace {
   const std::uint8_t* texture;
   int texture_log2;
   int texture_height_log2;
-  /// Wood: texel value -> lit output bytes (4 per value; the channels, then padding).
+  /// Wood: texel value -> lit output bytes (4 per value; the channels, then padding), and the
+  /// gain it is made from: byte = min((texel * gain + 128) >> 8, 255).
   const std::uint8_t* tint;
+  std::int32_t gain[3];
 };
 
 /// Output pixels [x, x + length) of a row read the consecutive ideal pixels from `source` on.
@@ -43,6 +45,9 @@ struct GatherRun {
 
 /// Ids the shading pass may read past the visibility raster and write past its row of ids.
 constexpr int kIdPadding = 16;
+/// Floats it may read past the rays and read or write past its float scratch rows (it works
+/// in blocks of eight pixels).
+constexpr int kRayPadding = 8;
 
 /// One frame's shading: inputs, output and the row scratch (all owned by the caller).
 struct ShadeJob {
@@ -56,7 +61,8 @@ struct ShadeJob {
   /// With lens distortion: the gather from output to ideal pixels as runs, `row_start[y]` to
   /// `row_start[y + 1]` for row y, and each output pixel's undistorted ray (x, y, 1) in
   /// `ray_x`, `ray_y` (width x height). Without (`runs` null): the ideal raster is the output
-  /// raster, `ray_x` holds each column's x and `ray_y` each row's y.
+  /// raster, `ray_x` holds each column's x and `ray_y` each row's y. Both are followed by
+  /// kRayPadding readable floats.
   const GatherRun* runs = nullptr;
   const std::int32_t* row_start = nullptr;
   const float* ray_x = nullptr;
@@ -67,7 +73,7 @@ struct ShadeJob {
   NoiseStream* noise = nullptr;
   std::uint8_t* out = nullptr;       ///< height x width x channels bytes
   /// Scratch of at least `width` elements each (rows of ids, rays and per-pixel terms);
-  /// `row_ids` has kIdPadding more.
+  /// `row_ids` has kIdPadding more, the float rows kRayPadding more.
   FaceId* row_ids = nullptr;
   float* row_y = nullptr;
   float* row_u = nullptr;

@@ -75,10 +75,10 @@ WoodTexture::WoodTexture() {
       }
     }
   }
-  // Built row-major above; stored tiled.
+  // Built row-major above; stored tiled, with the padding.
   for (int l = 0; l < kLevels; ++l) {
     const int w_log2 = kWidthLog2 - l, w = 1 << w_log2, h = kHeight >> l;
-    std::vector<std::uint8_t> tiled(levels_[l].size());
+    std::vector<std::uint8_t> tiled(levels_[l].size() + kPadding, 0);
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) tiled[tiled_index(x, y, w_log2)] = levels_[l][static_cast<std::size_t>(y) * w + x];
     }

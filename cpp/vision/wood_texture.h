@@ -24,7 +24,11 @@ class WoodTexture {
 
   static const WoodTexture& instance();
 
-  /// Level `level` (0 finest): (kWidth >> level) x (kHeight >> level) texels, tiled.
+  /// Bytes after each level, so that a 32-bit read at any texel stays inside (vector gathers).
+  static constexpr int kPadding = 3;
+
+  /// Level `level` (0 finest): (kWidth >> level) x (kHeight >> level) texels, tiled, then
+  /// kPadding zero bytes.
   const std::uint8_t* level(int level) const { return levels_[level].data(); }
 
   /// Where texel (u, v) of a level whose width is 2^width_log2 is stored.
