@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #if defined(__SSE2__)
@@ -402,12 +403,31 @@ void shade_frame_baseline(const ShadeJob& job) {
   }
 }
 
+bool cpu_has_avx2() {
+#if defined(COGBAXTER_AVX2_PASS)
+  return __builtin_cpu_supports("x86-64-v3");
+#else
+  return false;
+#endif
+}
+
+bool& vector_shading_enabled() {
+  static bool enabled = std::getenv("COGBAXTER_NO_AVX2") == nullptr;
+  return enabled;
+}
+
 }  // namespace
+
+void set_vector_shading(bool enabled) { vector_shading_enabled() = enabled; }
+
+bool vector_shading() {
+  static const bool supported = cpu_has_avx2();
+  return supported && vector_shading_enabled();
+}
 
 void shade_frame(const ShadeJob& job) {
 #if defined(COGBAXTER_AVX2_PASS)
-  static const bool avx2 = __builtin_cpu_supports("x86-64-v3");
-  if (avx2) {
+  if (vector_shading()) {
     shade_frame_avx2(job);
     return;
   }

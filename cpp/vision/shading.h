@@ -86,4 +86,12 @@ struct ShadeJob {
 /// Shades every row of the job's frame into `out` (grey when channels is 1, else RGB).
 void shade_frame(const ShadeJob& job);
 
+/// Whether shade_frame uses its AVX2 build on CPUs that have it (the default). Turning it off
+/// selects the portable build everywhere, so the two can be compared on one machine (tests,
+/// profiling); the environment variable COGBAXTER_NO_AVX2 (any value) turns it off at start.
+/// Not synchronised: set it before rendering starts.
+void set_vector_shading(bool enabled);
+/// True when shade_frame will run its AVX2 build: enabled and supported by this CPU.
+bool vector_shading();
+
 }  // namespace cogbaxter::vision::kernels

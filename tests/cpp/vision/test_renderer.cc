@@ -11,6 +11,7 @@
 
 #include "scene_fixture.h"
 #include "vision/renderer.h"
+#include "vision/shading.h"
 
 namespace cogbaxter::vision {
 namespace {
@@ -158,6 +159,56 @@ TEST(Renderer, LabelRingIsDarkAndPaperLight) {
   EXPECT_LT(image[cy * 320 + cx + 12], 60);
   EXPECT_GT(image[cy * 320 + cx + 16], 150);
   EXPECT_GT(image[(cy + 7) * 320 + cx + 7], 150);  // inner paper, off the glyph's strokes
+}
+
+// The AVX2 shading build and the portable one draw the same frame, grey and RGB, through a
+// distorted lens. Labels and flat faces agree to a grey level (float rounding of the label
+// coverage); on wood, where a ray lands within rounding of a texel edge the two builds may
+// pick neighbouring texels, so a few pixels there differ by the grain's local contrast.
+struct ShadingDifference {
+  int worst = 0;
+  int differing = 0;
+};
+
+ShadingDifference compare_shading(const OwnedScene& scene, bool colour) {
+  Distortion lens;
+  lens.k1 = -0.05;
+  lens.k2 = 0.01;
+  const CameraModel camera(320, 200, 260, 260, 161.0, 98.0, lens);
+  const Eigen::Matrix4d slanted = look_at({0.12, -0.2, 0.4}, {0.0, 0.0, 0.0});
+  Renderer renderer(camera, colour);
+  const std::size_t size = 320 * 200 * (colour ? 3 : 1);
+  std::vector<std::uint8_t> vector_frame(size), portable_frame(size);
+  renderer.render(slanted, scene.view(), {}, vector_frame.data());
+  kernels::set_vector_shading(false);
+  renderer.render(slanted, scene.view(), {}, portable_frame.data());
+  kernels::set_vector_shading(true);
+  ShadingDifference result;
+  for (std::size_t i = 0; i < size; ++i) {
+    const int d = std::abs(int{vector_frame[i]} - int{portable_frame[i]});
+    result.differing += d != 0;
+    result.worst = std::max(result.worst, d);
+  }
+  return result;
+}
+
+TEST(Renderer, VectorAndPortableShadingAgree) {
+  if (!kernels::vector_shading()) GTEST_SKIP() << "this CPU has no AVX2 build to compare";
+  OwnedScene blocks;
+  blocks.add_block('A', {0.03, 0.02, -0.025}, 0.3);
+  blocks.add_block('L', {-0.05, -0.03, -0.025}, 1.1);
+  blocks.add_block('O', {-0.05, -0.03, 0.025}, -0.4);
+  blocks.add(OwnedScene::at({0.08, -0.06, 0.02}), {0.03, 0.12, 0.02}, {40, 40, 45}, BoxKind::kRobot);
+  OwnedScene on_table = blocks;
+  on_table.add(OwnedScene::at({0.0, 0.0, -0.07}), {0.6, 0.5, 0.04}, {180, 140, 90}, BoxKind::kTable);
+  for (const bool colour : {false, true}) {
+    const int size = 320 * 200 * (colour ? 3 : 1);
+    const ShadingDifference labels = compare_shading(blocks, colour);
+    EXPECT_LE(labels.worst, 1) << (colour ? "RGB" : "grey");
+    EXPECT_LT(labels.differing, size / 200) << (colour ? "RGB" : "grey");
+    const ShadingDifference wood = compare_shading(on_table, colour);
+    EXPECT_LT(wood.differing, size / 200) << (colour ? "RGB" : "grey");
+  }
 }
 
 TEST(Renderer, BadArgumentsThrow) {
