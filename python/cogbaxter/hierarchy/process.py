@@ -21,7 +21,7 @@ This module implements the reading that Section 3.4's prose describes:
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from typing import Any, NamedTuple
 from weakref import WeakKeyDictionary
 
@@ -80,23 +80,23 @@ def _plan(h: CognitiveHierarchy) -> tuple[_NodePlan, ...]:
     return plan
 
 
-def _check(
-    domain: Domain, values: frozenset[Any], node: str, which: str, source: Callable[[], str]
-) -> None:
-    # ``source`` names what produced the values; it is formatted only for an error.
+def _reject(domain: Domain, values: frozenset[Any], node: str, which: str, source: str) -> None:
+    """Raises the LanguageError for values (from ``source``) that are not all in ``domain``."""
     bad = domain.outsider(values)
-    if bad is not None:
-        raise LanguageError(
-            f"node {node!r}: {source()} gave {bad[0]!r}, which is not in its {which} {domain}"
-        )
+    assert bad is not None
+    raise LanguageError(
+        f"node {node!r}: {source} gave {bad[0]!r}, which is not in its {which} {domain}"
+    )
 
 
-def _check_belief(domain: Domain, belief: Any, node: str, source: str) -> None:
-    if belief not in domain:
-        raise LanguageError(
-            f"node {node!r}: {source} returned {belief!r}, which is not in its belief "
-            f"states {domain}"
-        )
+def _reject_belief(domain: Domain, belief: Any, node: str, source: str) -> None:
+    raise LanguageError(
+        f"node {node!r}: {source} returned {belief!r}, which is not in its belief states {domain}"
+    )
+
+
+# The checks below test membership inline and format a message only on failure: they run
+# for every declared set of every node in every cycle.
 
 
 def _sense(
@@ -113,18 +113,13 @@ def _sense(
             o = phi(q[j].belief)
             if type(o) is not frozenset:
                 o = frozenset(o)
-            if p.observations is not None:
-                _check(
-                    p.observations,
-                    o,
-                    node.name,
-                    "observations",
-                    lambda j=j: f"φ({h.nodes[j].name} -> {node.name})",
-                )
+            if p.observations is not None and p.observations.outsider(o) is not None:
+                source = f"φ({h.nodes[j].name} -> {node.name})"
+                _reject(p.observations, o, node.name, "observations", source)
             observations = observations | o if observations else o
     belief = node.observation_update(observations, qi.belief)
-    if p.beliefs is not None:
-        _check_belief(p.beliefs, belief, node.name, "its observation update τ")
+    if p.beliefs is not None and belief not in p.beliefs:
+        _reject_belief(p.beliefs, belief, node.name, "its observation update τ")
     return ActiveNode(node, belief, qi.policy, qi.actions), observations
 
 
@@ -142,14 +137,9 @@ def _act(
                 t = psi(q[j].actions)
                 if type(t) is not frozenset:
                     t = frozenset(t)
-                if p.task_parameters is not None:
-                    _check(
-                        p.task_parameters,
-                        t,
-                        node.name,
-                        "task parameters",
-                        lambda j=j: f"ψ({h.nodes[j].name} -> {node.name})",
-                    )
+                if p.task_parameters is not None and p.task_parameters.outsider(t) is not None:
+                    source = f"ψ({h.nodes[j].name} -> {node.name})"
+                    _reject(p.task_parameters, t, node.name, "task parameters", source)
                 task_parameters = task_parameters | t if task_parameters else t
         assert node.select_policy is not None  # set by CognitiveNode
         policy = node.select_policy(task_parameters)
@@ -160,11 +150,11 @@ def _act(
     actions = policy.act(qi.belief)
     if type(actions) is not frozenset:
         actions = frozenset(actions)
-    if p.actions is not None:
-        _check(p.actions, actions, node.name, "actions", lambda: f"policy {policy.name!r}")
+    if p.actions is not None and p.actions.outsider(actions) is not None:
+        _reject(p.actions, actions, node.name, "actions", f"policy {policy.name!r}")
     belief = node.action_update(actions, qi.belief)
-    if p.beliefs is not None:
-        _check_belief(p.beliefs, belief, node.name, "its action update γ")
+    if p.beliefs is not None and belief not in p.beliefs:
+        _reject_belief(p.beliefs, belief, node.name, "its action update γ")
     return ActiveNode(node, belief, policy, actions), task_parameters
 
 
