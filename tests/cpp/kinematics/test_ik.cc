@@ -133,7 +133,7 @@ TEST(Ik, TargetJustOutOfReachIsUnreachableWithinTheTimeout) {
   const Eigen::Vector3d direction = Eigen::Vector3d(1.0, 1.0, 0.0).normalized();
   X.translation() = chain->p_BaseFirstJoint() + 0.97 * chain->reach() * direction;
   IkOptions options;
-  options.timeout = 0.05;
+  options.timeout = 1.0;  // the verdict takes about 1.5 ms; a loaded machine must not change it
   const IkResult r = solver.solve(X, chain->mid_configuration(), options);
   EXPECT_EQ(r.status, IkStatus::unreachable) << r.message;
   EXPECT_NE(r.message.find("even ignoring the joint limits"), std::string::npos) << r.message;
@@ -151,8 +151,9 @@ TEST(Ik, PoseOnlyOutsideTheLimitsIsReportedAsJointLimits) {
   ASSERT_EQ(chain->num_joints(), 1);
   IkSolver solver(chain);
   const Eigen::Isometry3d X = chain->forward_kinematics(Eigen::VectorXd::Constant(1, 2.5));
-  IkOptions options;
-  options.timeout = 0.05;
+  IkOptions options;  // attempts, not time: the verdict must not depend on the machine's load
+  options.timeout = kInf;
+  options.max_attempts = 12;
   const IkResult r = solver.solve(X, Eigen::VectorXd::Zero(1), options);
   EXPECT_EQ(r.status, IkStatus::joint_limits) << r.message;
   EXPECT_NE(r.message.find("left_s0 = 2.5"), std::string::npos) << r.message;

@@ -97,7 +97,9 @@ def test_unreachable_target_fails_fast_with_the_reason():
 def test_target_blocked_by_the_limits_says_so():
     shoulder = kinematics.baxter_chain("left", tip="upper_shoulder")
     X = shoulder.fk([2.5])
-    result = IkSolver(shoulder).solve(X, [0.0], IkOptions(timeout=0.05))
+    # An attempt budget rather than a time one, so that a loaded machine cannot turn the
+    # verdict into a timeout (the limit-free attempt that finds 2.5 rad is the sixth).
+    result = IkSolver(shoulder).solve(X, [0.0], IkOptions(timeout=math.inf, max_attempts=12))
     assert result.status is IkStatus.JOINT_LIMITS
     assert "left_s0 = 2.5" in result.message
     assert result.q[0] == pytest.approx(shoulder.upper[0])

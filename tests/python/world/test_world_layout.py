@@ -20,8 +20,9 @@ EDGE = layout.REACH_BLOCK_EDGE
 HEIGHTS = [layout.TABLE_TOP_Z + EDGE / 2 + k * EDGE for k in range(layout.REACH_STACK_HEIGHT)]
 # With yaw_symmetry=4 each of these covers four yaws: 16 yaws around the circle.
 YAWS = [i * math.pi / 8 for i in range(4)]
-# Generous budgets: a verdict of "unreachable" must not be a timeout in disguise.
-OPTIONS = IkOptions(timeout=0.2)
+# A budget of attempts, not of time: the verdicts do not depend on the machine's load, and
+# a generous one, so that "unreachable" is never a lack of search in disguise.
+OPTIONS = IkOptions(timeout=math.inf, max_attempts=400)
 ARM_LINKS = (
     "lower_shoulder",
     "upper_elbow",
