@@ -61,10 +61,19 @@ COGBAXTER_INLINE void fill(std::uint8_t* __restrict out, int n, const std::uint8
   }
 }
 
+// The end of the job's output frame.
+COGBAXTER_INLINE const std::uint8_t* frame_end(const ShadeJob& job) {
+  return job.out + static_cast<std::size_t>(job.width) * job.height * job.channels;
+}
+
 #if defined(COGBAXTER_AVX2_PASS)
-// Stores the low `count` (1 to 8) of eight bytes.
-__attribute__((target("avx2"))) inline void store_bytes(std::uint8_t* out, __m128i bytes, int count) {
-  if (count == 8) {
+// Stores the low `count` (1 to 8) of eight bytes at `out`, where `end` is the end of the frame.
+// Runs are shaded left to right and rows top to bottom, so bytes stored past a run are
+// overwritten by the next run or row: all eight are stored (one store, no staging) unless
+// that would pass the frame's end.
+__attribute__((target("avx2"))) inline void store_bytes(std::uint8_t* out, __m128i bytes, int count,
+                                                        const std::uint8_t* end) {
+  if (end - out >= 8) {
     _mm_storel_epi64(reinterpret_cast<__m128i*>(out), bytes);
   } else {
     alignas(16) std::uint8_t staged[16];
@@ -90,7 +99,7 @@ __attribute__((target("avx2"))) inline __m128i pack_bytes(__m256i lanes) {
 // face's gain.
 __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, const float* rx,
                                                       const float* ry, int n,
-                                                      std::uint8_t* out) {
+                                                      std::uint8_t* out, const std::uint8_t* end) {
   const __m256 U0 = _mm256_set1_ps(face.forms.U[0]), U1 = _mm256_set1_ps(face.forms.U[1]);
   const __m256 U2 = _mm256_set1_ps(face.forms.U[2]), V0 = _mm256_set1_ps(face.forms.V[0]);
   const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
@@ -99,7 +108,9 @@ __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, 
   const __m256i u_mask = _mm256_set1_epi32((1 << face.texture_log2) - 1);
   const __m256i v_mask = _mm256_set1_epi32((1 << face.texture_height_log2) - 1);
   const __m256i seven = _mm256_set1_epi32(7), byte = _mm256_set1_epi32(255);
-  const __m256i gain = _mm256_set1_epi32(face.gain[0]), half = _mm256_set1_epi32(128);
+  // The gain is below 2^15 (brightness <= 10), so it fits a signed 16-bit lane.
+  const __m256i gain = _mm256_set1_epi32(face.gain[0] | (128 << 16));
+  const __m256i one_high = _mm256_set1_epi32(1 << 16);
   const __m128i tile_row_shift = _mm_cvtsi32_si128(face.texture_log2 - 3 + 6);
   const int* texture = reinterpret_cast<const int*>(face.texture);
   for (int k = 0; k < n; k += 8) {
@@ -113,11 +124,13 @@ __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, 
                                          _mm256_slli_epi32(_mm256_srli_epi32(u, 3), 6));
     const __m256i within = _mm256_or_si256(_mm256_slli_epi32(_mm256_and_si256(v, seven), 3),
                                            _mm256_and_si256(u, seven));
-    const __m256i texel = _mm256_and_si256(
-        _mm256_i32gather_epi32(texture, _mm256_or_si256(tile, within), 1), byte);
-    const __m256i lit = _mm256_min_epi32(
-        _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(texel, gain), half), 8), byte);
-    store_bytes(out + k, pack_bytes(lit), std::min(8, n - k));
+    // (texel, 1) . (gain, 128) in 16-bit pairs is texel * gain + 128: one multiply-add
+    // instead of a 32-bit multiply (two slow uops) and an add.
+    const __m256i texel = _mm256_or_si256(
+        _mm256_and_si256(_mm256_i32gather_epi32(texture, _mm256_or_si256(tile, within), 1), byte),
+        one_high);
+    const __m256i lit = _mm256_min_epi32(_mm256_srli_epi32(_mm256_madd_epi16(texel, gain), 8), byte);
+    store_bytes(out + k, pack_bytes(lit), std::min(8, n - k), end);
   }
 }
 
@@ -126,7 +139,8 @@ __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, 
 // `ink` (padded to whole blocks), and with `grey` the blended grey bytes.
 __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, const float* rx,
                                                   const float* ry, int n, float* paper,
-                                                  float* ink, std::uint8_t* grey) {
+                                                  float* ink, std::uint8_t* grey,
+                                                  const std::uint8_t* end) {
   const __m256 U0 = _mm256_set1_ps(face.forms.U[0]), U1 = _mm256_set1_ps(face.forms.U[1]);
   const __m256 U2 = _mm256_set1_ps(face.forms.U[2]), V0 = _mm256_set1_ps(face.forms.V[0]);
   const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
@@ -189,7 +203,7 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
     const __m256 surface = _mm256_fmadd_ps(_mm256_sub_ps(paper_colour, base), p, base);
     const __m256 value = _mm256_add_ps(_mm256_fmadd_ps(_mm256_sub_ps(ink_colour, surface), i, surface), half);
     const __m256i lanes = _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(value, zero), full));
-    store_bytes(grey + k, pack_bytes(lanes), std::min(8, n - k));
+    store_bytes(grey + k, pack_bytes(lanes), std::min(8, n - k), end);
   }
 }
 #endif
@@ -199,10 +213,11 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
 template <int kChannels, bool kAvx2>
 COGBAXTER_INLINE void shade_wood(const ShadedFace& face, const float* __restrict rx,
                                  const float* __restrict ry, int n,
-                                 std::int32_t* __restrict index, std::uint8_t* __restrict out) {
+                                 std::int32_t* __restrict index, std::uint8_t* __restrict out,
+                                 [[maybe_unused]] const std::uint8_t* end) {
 #if defined(COGBAXTER_AVX2_PASS)
   if constexpr (kAvx2 && kChannels == 1) {
-    wood_grey_avx2(face, rx, ry, n, out);
+    wood_grey_avx2(face, rx, ry, n, out, end);
     return;
   }
 #endif
@@ -257,9 +272,9 @@ COGBAXTER_INLINE void shade_label(const ShadedFace& face, const float* __restric
 #if defined(COGBAXTER_AVX2_PASS)
   if constexpr (kAvx2) {
     if constexpr (kChannels == 1) {
-      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, out);
+      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, out, frame_end(job));
     } else {
-      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, nullptr);
+      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, nullptr, nullptr);
       blend_label<kChannels>(face, job.row_paper, job.row_ink, n, out);
     }
     return;
@@ -332,7 +347,7 @@ COGBAXTER_INLINE void shade_span(const ShadeJob& job, FaceId id, const float* rx
       fill<kChannels>(out, n, face.flat);
       break;
     case Shading::kWood:
-      shade_wood<kChannels, kAvx2>(face, rx, ry, n, job.row_index, out);
+      shade_wood<kChannels, kAvx2>(face, rx, ry, n, job.row_index, out, frame_end(job));
       break;
     case Shading::kLabel:
       shade_label<kChannels, kAvx2>(face, rx, ry, n, job, out);
