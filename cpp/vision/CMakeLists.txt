@@ -17,6 +17,10 @@ target_include_directories(cogbaxter_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.
 target_link_libraries(cogbaxter_vision PUBLIC Eigen3::Eigen cogbaxter::opencv
                                        PRIVATE cogbaxter::warnings)
 # The per-pixel kernels clamp with min/max; these flags (their inputs are finite by
-# construction) let the compiler turn those into vector min/max instructions.
-set_source_files_properties(raster_kernels.cc shading.cc PROPERTIES
+# construction) let the compiler turn those into vector min/max instructions. The shading
+# pass copies the lens gather's short runs of ids inline: as calls to memmove (which the
+# compiler would make of the copy loop) they cost more than the copying.
+set_source_files_properties(raster_kernels.cc PROPERTIES
   COMPILE_OPTIONS "-ffinite-math-only;-fno-signed-zeros;-fno-math-errno")
+set_source_files_properties(shading.cc PROPERTIES
+  COMPILE_OPTIONS "-ffinite-math-only;-fno-signed-zeros;-fno-math-errno;-fno-tree-loop-distribute-patterns")
