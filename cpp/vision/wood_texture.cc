@@ -44,8 +44,8 @@ double fbm(double u, double v, int period, int octaves, std::uint32_t salt) {
 }  // namespace
 
 WoodTexture::WoodTexture() {
-  levels_.resize(kLevels);
-  levels_[0].resize(static_cast<std::size_t>(kWidth) * kHeight);
+  std::vector<std::vector<std::uint8_t>> levels(kLevels);
+  levels[0].resize(static_cast<std::size_t>(kWidth) * kHeight);
   constexpr int kRings = 18;  // growth rings across the tile
   for (int y = 0; y < kHeight; ++y) {
     for (int x = 0; x < kWidth; ++x) {
@@ -59,18 +59,18 @@ WoodTexture::WoodTexture() {
       const double fibre = value_noise(u * 64, v * 1024, 64, 23) - 0.5;
       const double blotch = fbm(u, v, 4, 3, 37) - 0.5;
       const double factor = 0.86 - 0.16 * late_wood + 0.05 * fibre + 0.10 * blotch;
-      levels_[0][static_cast<std::size_t>(y) * kWidth + x] =
+      levels[0][static_cast<std::size_t>(y) * kWidth + x] =
           static_cast<std::uint8_t>(std::clamp(std::lround(factor * 255.0), 0L, 255L));
     }
   }
   for (int l = 1; l < kLevels; ++l) {
     const int w = kWidth >> l, h = kHeight >> l;
-    levels_[l].resize(static_cast<std::size_t>(w) * h);
-    const std::uint8_t* src = levels_[l - 1].data();
+    levels[l].resize(static_cast<std::size_t>(w) * h);
+    const std::uint8_t* src = levels[l - 1].data();
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const std::uint8_t* s = src + static_cast<std::size_t>(2 * y) * (2 * w) + 2 * x;
-        levels_[l][static_cast<std::size_t>(y) * w + x] =
+        levels[l][static_cast<std::size_t>(y) * w + x] =
             static_cast<std::uint8_t>((s[0] + s[1] + s[2 * w] + s[2 * w + 1] + 2) / 4);
       }
     }
@@ -78,11 +78,27 @@ WoodTexture::WoodTexture() {
   // Built row-major above; stored tiled, with the padding.
   for (int l = 0; l < kLevels; ++l) {
     const int w_log2 = kWidthLog2 - l, w = 1 << w_log2, h = kHeight >> l;
-    std::vector<std::uint8_t> tiled(levels_[l].size() + kPadding, 0);
+    std::vector<std::uint8_t> tiled(levels[l].size() + kPadding, 0);
     for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) tiled[tiled_index(x, y, w_log2)] = levels_[l][static_cast<std::size_t>(y) * w + x];
+      for (int x = 0; x < w; ++x) tiled[tiled_index(x, y, w_log2)] = levels[l][static_cast<std::size_t>(y) * w + x];
     }
-    levels_[l].swap(tiled);
+    levels[l].swap(tiled);
+  }
+  // One buffer, each level at a 64-byte boundary: the renderer's gathers then never read a
+  // tile from two cache lines.
+  constexpr std::size_t kAlign = 64;
+  std::size_t offsets[kLevels];
+  std::size_t total = 0;
+  for (int l = 0; l < kLevels; ++l) {
+    offsets[l] = total;
+    total += (levels[l].size() + kAlign - 1) / kAlign * kAlign;
+  }
+  storage_.assign(total + kAlign - 1, 0);
+  const auto address = reinterpret_cast<std::uintptr_t>(storage_.data());
+  std::uint8_t* base = storage_.data() + (kAlign - address % kAlign) % kAlign;
+  for (int l = 0; l < kLevels; ++l) {
+    std::copy(levels[l].begin(), levels[l].end(), base + offsets[l]);
+    levels_[l] = base + offsets[l];
   }
 }
 

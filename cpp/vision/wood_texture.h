@@ -28,8 +28,8 @@ class WoodTexture {
   static constexpr int kPadding = 3;
 
   /// Level `level` (0 finest): (kWidth >> level) x (kHeight >> level) texels, tiled, then
-  /// kPadding zero bytes.
-  const std::uint8_t* level(int level) const { return levels_[level].data(); }
+  /// kPadding zero bytes; it starts on a 64-byte boundary, so each 8x8 tile is one cache line.
+  const std::uint8_t* level(int level) const { return levels_[level]; }
 
   /// Where texel (u, v) of a level whose width is 2^width_log2 is stored.
   static constexpr int tiled_index(int u, int v, int width_log2) {
@@ -38,7 +38,8 @@ class WoodTexture {
 
  private:
   WoodTexture();
-  std::vector<std::vector<std::uint8_t>> levels_;
+  std::vector<std::uint8_t> storage_;       // every level, each at a 64-byte boundary
+  const std::uint8_t* levels_[kLevels]{};   // into storage_
 };
 
 }  // namespace cogbaxter::vision
