@@ -105,29 +105,32 @@ __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, 
   const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
   const __m256 W0 = _mm256_set1_ps(face.forms.W[0]), W1 = _mm256_set1_ps(face.forms.W[1]);
   const __m256 W2 = _mm256_set1_ps(face.forms.W[2]), one = _mm256_set1_ps(1.0f);
-  const __m256i u_mask = _mm256_set1_epi32((1 << face.texture_log2) - 1);
-  const __m256i v_mask = _mm256_set1_epi32((1 << face.texture_height_log2) - 1);
+  // The texel's row and column of tiles (times eight), wrapped to the level.
+  const __m256i u_tiles = _mm256_set1_epi32(((1 << face.texture_log2) - 1) & ~7);
+  const __m256i v_tiles = _mm256_set1_epi32(((1 << face.texture_height_log2) - 1) & ~7);
+  const __m256i width_log2 = _mm256_set1_epi32(face.texture_log2);
   const __m256i seven = _mm256_set1_epi32(7), byte = _mm256_set1_epi32(255);
   // The gain is below 2^15 (brightness <= 10), so it fits a signed 16-bit lane.
   const __m256i gain = _mm256_set1_epi32(face.gain[0] | (128 << 16));
   const __m256i one_high = _mm256_set1_epi32(1 << 16);
-  const __m128i tile_row_shift = _mm_cvtsi32_si128(face.texture_log2 - 3 + 6);
   const int* texture = reinterpret_cast<const int*>(face.texture);
   for (int k = 0; k < n; k += 8) {
     const __m256 x = _mm256_loadu_ps(rx + k), y = _mm256_loadu_ps(ry + k);
     const __m256 iw = _mm256_div_ps(one, _mm256_fmadd_ps(W0, x, _mm256_fmadd_ps(W1, y, W2)));
     const __m256 uf = _mm256_mul_ps(_mm256_fmadd_ps(U0, x, _mm256_fmadd_ps(U1, y, U2)), iw);
     const __m256 vf = _mm256_mul_ps(_mm256_fmadd_ps(V0, x, _mm256_fmadd_ps(V1, y, V2)), iw);
-    const __m256i u = _mm256_and_si256(_mm256_cvttps_epi32(uf), u_mask);
-    const __m256i v = _mm256_and_si256(_mm256_cvttps_epi32(vf), v_mask);
-    const __m256i tile = _mm256_or_si256(_mm256_sll_epi32(_mm256_srli_epi32(v, 3), tile_row_shift),
-                                         _mm256_slli_epi32(_mm256_srli_epi32(u, 3), 6));
-    const __m256i within = _mm256_or_si256(_mm256_slli_epi32(_mm256_and_si256(v, seven), 3),
-                                           _mm256_and_si256(u, seven));
+    // The tiled index (WoodTexture::tiled_index) of u = 8 a + b, v = 8 c + d (wrapped) is
+    // 64 (c 2^(width_log2 - 3) + a) + 8 d + b = (8 c) 2^width_log2 + ((8 a) | d) 8 + b.
+    const __m256i u = _mm256_cvttps_epi32(uf), v = _mm256_cvttps_epi32(vf);
+    const __m256i index = _mm256_or_si256(
+        _mm256_or_si256(_mm256_and_si256(u, seven),
+                        _mm256_slli_epi32(_mm256_or_si256(_mm256_and_si256(u, u_tiles),
+                                                          _mm256_and_si256(v, seven)), 3)),
+        _mm256_sllv_epi32(_mm256_and_si256(v, v_tiles), width_log2));
     // (texel, 1) . (gain, 128) in 16-bit pairs is texel * gain + 128: one multiply-add
     // instead of a 32-bit multiply (two slow uops) and an add.
     const __m256i texel = _mm256_or_si256(
-        _mm256_and_si256(_mm256_i32gather_epi32(texture, _mm256_or_si256(tile, within), 1), byte),
+        _mm256_and_si256(_mm256_i32gather_epi32(texture, index, 1), byte),
         one_high);
     const __m256i lit = _mm256_min_epi32(_mm256_srli_epi32(_mm256_madd_epi16(texel, gain), 8), byte);
     store_bytes(out + k, pack_bytes(lit), std::min(8, n - k), end);
