@@ -40,6 +40,14 @@ int level_for(double texels_per_pixel, int levels) {
   return std::clamp(level, 0, levels - 1);
 }
 
+// std::ceil for projected coordinates, which the near plane keeps well within int range:
+// without a rounding instruction in the baseline instruction set, std::ceil is a long
+// sequence, and the rasteriser takes four per face row.
+inline int ceil_int(double v) {
+  const int i = static_cast<int>(v);  // truncates towards zero
+  return i + (static_cast<double>(i) < v ? 1 : 0);
+}
+
 // Index of the box corner with the given signs (+1/-1) along x, y, z.
 int corner_index(const int sign[3]) {
   return (sign[0] > 0 ? 1 : 0) | (sign[1] > 0 ? 2 : 0) | (sign[2] > 0 ? 4 : 0);
@@ -172,8 +180,10 @@ void Renderer::rasterize(const Eigen::Vector2d* v, int count, double A, double B
                          kernels::FaceId id) {
   // Edges with endpoints in canonical order (by y, then x), so that an edge shared by two
   // faces gives both the same crossings; horizontal edges never cross a pixel row.
+  // Each edge also keeps the rows whose pixel centres it spans, [ceil(y0), ceil(y1)).
   struct Edge {
-    double y0, y1, x0, slope;
+    double y0, x0, slope;
+    int row_begin, row_end;
   };
   Edge edges[5];
   int n = 0;
@@ -185,25 +195,26 @@ void Renderer::rasterize(const Eigen::Vector2d* v, int count, double A, double B
     ymin = std::min(ymin, p->y());
     ymax = std::max(ymax, q->y());
     if (p->y() == q->y()) continue;
-    edges[n++] = {p->y(), q->y(), p->x(), (q->x() - p->x()) / (q->y() - p->y())};
+    edges[n++] = {p->y(), p->x(), (q->x() - p->x()) / (q->y() - p->y()), ceil_int(p->y()),
+                  ceil_int(q->y())};
   }
   // Pixel centres sit at integer coordinates; a pixel is covered if its centre is inside, with
   // the half-open rule (left and top edges in, right and bottom out).
-  const int y_begin = std::max(0, static_cast<int>(std::ceil(ymin)));
-  const int y_end = std::min(ideal_height_, static_cast<int>(std::ceil(ymax)));
+  const int y_begin = std::max(0, ceil_int(ymin));
+  const int y_end = std::min(ideal_height_, ceil_int(ymax));
   const float a = static_cast<float>(A);
   for (int y = y_begin; y < y_end; ++y) {
     double xl = std::numeric_limits<double>::infinity(), xr = -xl;
     for (int i = 0; i < n; ++i) {
       const Edge& e = edges[i];
-      if (!(e.y0 <= y && y < e.y1)) continue;
+      if (y < e.row_begin || y >= e.row_end) continue;
       const double x = e.x0 + (y - e.y0) * e.slope;
       xl = std::min(xl, x);
       xr = std::max(xr, x);
     }
     if (!(xl < xr)) continue;
-    const int xs = std::max(0, static_cast<int>(std::ceil(xl)));
-    const int xe = std::min(ideal_width_, static_cast<int>(std::ceil(xr)));
+    const int xs = std::max(0, ceil_int(xl));
+    const int xe = std::min(ideal_width_, ceil_int(xr));
     if (xs >= xe) continue;
     const std::size_t row = static_cast<std::size_t>(y) * ideal_width_;
     kernels::depth_span(depth_.data() + row, ids_.data() + row, xs, xe, a,
