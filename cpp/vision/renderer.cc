@@ -166,7 +166,7 @@ Renderer::Renderer(const CameraModel& camera, bool color)
   const std::size_t ideal = static_cast<std::size_t>(ideal_width_) * ideal_height_;
   depth_.assign(ideal, 0.0f);
   ids_.assign(ideal + kernels::kIdPadding, kernels::kNoFace);
-  row_ids_.resize(width_ + kernels::kIdPadding);
+  row_ids_.resize(2 * (width_ + kernels::kIdPadding));
   const std::size_t row = static_cast<std::size_t>(width_) + kernels::kRayPadding;
   row_y_.resize(row);
   row_u_.resize(row);

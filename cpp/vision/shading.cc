@@ -358,9 +358,21 @@ COGBAXTER_INLINE void shade_span(const ShadeJob& job, FaceId id, const float* rx
   }
 }
 
+// With lens distortion: output row y's ids, read from the visibility raster through the
+// gather runs, into `to`.
+COGBAXTER_INLINE void gather_ids(const ShadeJob& job, int y, FaceId* to) {
+  for (std::int32_t r = job.row_start[y]; r < job.row_start[y + 1]; ++r) {
+    const GatherRun& run = job.runs[r];
+    copy_ids(job.ids + run.source, run.length, to + run.x);
+  }
+}
+
 template <int kChannels, bool kAvx2>
 COGBAXTER_INLINE void shade_rows(const ShadeJob& job) {
   const int width = job.width;
+  FaceId* current = job.row_ids;
+  FaceId* next = job.row_ids + width + kIdPadding;
+  if (job.runs != nullptr) gather_ids(job, 0, next);
   for (int y = 0; y < job.height; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * width;
     std::uint8_t* line = job.out + row * kChannels;
@@ -376,11 +388,12 @@ COGBAXTER_INLINE void shade_rows(const ShadeJob& job) {
     }
     const FaceId* ids;
     if (job.runs != nullptr) {
-      for (std::int32_t r = job.row_start[y]; r < job.row_start[y + 1]; ++r) {
-        const GatherRun& run = job.runs[r];
-        copy_ids(job.ids + run.source, run.length, job.row_ids + run.x);
-      }
-      ids = job.row_ids;
+      // Row y was gathered one row ago; gather row y + 1 now, into the other buffer. Reading
+      // ids straight after copying them stalls: the unaligned reads of the run search
+      // straddle the copy's stores while those are still in flight.
+      std::swap(current, next);
+      if (y + 1 < job.height) gather_ids(job, y + 1, next);
+      ids = current;
     } else {
       ids = job.ids + row;
     }

@@ -73,7 +73,8 @@ struct ShadeJob {
   NoiseStream* noise = nullptr;
   std::uint8_t* out = nullptr;       ///< height x width x channels bytes
   /// Scratch of at least `width` elements each (rows of ids, rays and per-pixel terms);
-  /// `row_ids` has kIdPadding more, the float rows kRayPadding more.
+  /// `row_ids` holds two rows of `width` + kIdPadding ids (with lens distortion one row is
+  /// gathered while the other is shaded), the float rows have kRayPadding more.
   FaceId* row_ids = nullptr;
   float* row_y = nullptr;
   float* row_u = nullptr;
