@@ -86,7 +86,8 @@ __attribute__((target("avx2"))) inline __m256 clamp01(__m256 t) {
   return _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
 }
 
-// Eight 32-bit lanes (each 0..255) as eight bytes.
+// Eight 32-bit lanes as eight bytes, saturated to 0..255 (exactly, for lanes within
+// (-2^15, 2^15): both packs saturate, the second as signed 16-bit).
 __attribute__((target("avx2"))) inline __m128i pack_bytes(__m256i lanes) {
   const __m128i words =
       _mm_packus_epi32(_mm256_castsi256_si128(lanes), _mm256_extracti128_si256(lanes, 1));
@@ -132,7 +133,8 @@ __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, 
     const __m256i texel = _mm256_or_si256(
         _mm256_and_si256(_mm256_i32gather_epi32(texture, index, 1), byte),
         one_high);
-    const __m256i lit = _mm256_min_epi32(_mm256_srli_epi32(_mm256_madd_epi16(texel, gain), 8), byte);
+    // At most 255 * 2560 / 256: pack_bytes saturates it to 255.
+    const __m256i lit = _mm256_srli_epi32(_mm256_madd_epi16(texel, gain), 8);
     store_bytes(out + k, pack_bytes(lit), std::min(8, n - k), end);
   }
 }
@@ -149,7 +151,7 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
   const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
   const __m256 W0 = _mm256_set1_ps(face.forms.W[0]), W1 = _mm256_set1_ps(face.forms.W[1]);
   const __m256 W2 = _mm256_set1_ps(face.forms.W[2]);
-  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f);
+  const __m256 one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f);
   const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
   const __m256 inv_aa = _mm256_set1_ps(1.0f / face.aa);
   const __m256 paper_half = _mm256_set1_ps(static_cast<float>(label::kPaper / 2));
@@ -161,7 +163,7 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
   const int stride = edge + 2;  // the glyph level's zero frame
   const __m256 texels = _mm256_set1_ps(static_cast<float>(edge));
   const __m256 lowest = _mm256_set1_ps(-1.0f), highest = _mm256_set1_ps(edge - 0.001f);
-  const __m256 inv_255 = _mm256_set1_ps(1.0f / 255.0f), full = _mm256_set1_ps(255.0f);
+  const __m256 inv_255 = _mm256_set1_ps(1.0f / 255.0f);
   const __m256i strides = _mm256_set1_epi32(stride), byte = _mm256_set1_epi32(255);
   const int* texture = reinterpret_cast<const int*>(face.texture);
   const __m256 base = _mm256_set1_ps(face.base[0]), paper_colour = _mm256_set1_ps(face.paper[0]);
@@ -205,7 +207,9 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
     }
     const __m256 surface = _mm256_fmadd_ps(_mm256_sub_ps(paper_colour, base), p, base);
     const __m256 value = _mm256_add_ps(_mm256_fmadd_ps(_mm256_sub_ps(ink_colour, surface), i, surface), half);
-    const __m256i lanes = _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(value, zero), full));
+    // Lit colours are at most 2550 grey levels: pack_bytes saturates exactly as a clamp to
+    // [0, 255] before truncation would (a value in (-1, 0) truncates to 0 either way).
+    const __m256i lanes = _mm256_cvttps_epi32(value);
     store_bytes(grey + k, pack_bytes(lanes), std::min(8, n - k), end);
   }
 }
