@@ -61,10 +61,19 @@ COGBAXTER_INLINE void fill(std::uint8_t* __restrict out, int n, const std::uint8
   }
 }
 
+// The end of the job's output frame.
+COGBAXTER_INLINE const std::uint8_t* frame_end(const ShadeJob& job) {
+  return job.out + static_cast<std::size_t>(job.width) * job.height * job.channels;
+}
+
 #if defined(COGBAXTER_AVX2_PASS)
-// Stores the low `count` (1 to 8) of eight bytes.
-__attribute__((target("avx2"))) inline void store_bytes(std::uint8_t* out, __m128i bytes, int count) {
-  if (count == 8) {
+// Stores the low `count` (1 to 8) of eight bytes at `out`, where `end` is the end of the frame.
+// Runs are shaded left to right and rows top to bottom, so bytes stored past a run are
+// overwritten by the next run or row: all eight are stored (one store, no staging) unless
+// that would pass the frame's end.
+__attribute__((target("avx2"))) inline void store_bytes(std::uint8_t* out, __m128i bytes, int count,
+                                                        const std::uint8_t* end) {
+  if (end - out >= 8) {
     _mm_storel_epi64(reinterpret_cast<__m128i*>(out), bytes);
   } else {
     alignas(16) std::uint8_t staged[16];
@@ -77,7 +86,8 @@ __attribute__((target("avx2"))) inline __m256 clamp01(__m256 t) {
   return _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0f));
 }
 
-// Eight 32-bit lanes (each 0..255) as eight bytes.
+// Eight 32-bit lanes as eight bytes, saturated to 0..255 (exactly, for lanes within
+// (-2^15, 2^15): both packs saturate, the second as signed 16-bit).
 __attribute__((target("avx2"))) inline __m128i pack_bytes(__m256i lanes) {
   const __m128i words =
       _mm_packus_epi32(_mm256_castsi256_si128(lanes), _mm256_extracti128_si256(lanes, 1));
@@ -90,34 +100,42 @@ __attribute__((target("avx2"))) inline __m128i pack_bytes(__m256i lanes) {
 // face's gain.
 __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, const float* rx,
                                                       const float* ry, int n,
-                                                      std::uint8_t* out) {
+                                                      std::uint8_t* out, const std::uint8_t* end) {
   const __m256 U0 = _mm256_set1_ps(face.forms.U[0]), U1 = _mm256_set1_ps(face.forms.U[1]);
   const __m256 U2 = _mm256_set1_ps(face.forms.U[2]), V0 = _mm256_set1_ps(face.forms.V[0]);
   const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
   const __m256 W0 = _mm256_set1_ps(face.forms.W[0]), W1 = _mm256_set1_ps(face.forms.W[1]);
   const __m256 W2 = _mm256_set1_ps(face.forms.W[2]), one = _mm256_set1_ps(1.0f);
-  const __m256i u_mask = _mm256_set1_epi32((1 << face.texture_log2) - 1);
-  const __m256i v_mask = _mm256_set1_epi32((1 << face.texture_height_log2) - 1);
+  // The texel's row and column of tiles (times eight), wrapped to the level.
+  const __m256i u_tiles = _mm256_set1_epi32(((1 << face.texture_log2) - 1) & ~7);
+  const __m256i v_tiles = _mm256_set1_epi32(((1 << face.texture_height_log2) - 1) & ~7);
+  const __m256i width_log2 = _mm256_set1_epi32(face.texture_log2);
   const __m256i seven = _mm256_set1_epi32(7), byte = _mm256_set1_epi32(255);
-  const __m256i gain = _mm256_set1_epi32(face.gain[0]), half = _mm256_set1_epi32(128);
-  const __m128i tile_row_shift = _mm_cvtsi32_si128(face.texture_log2 - 3 + 6);
+  // The gain is below 2^15 (brightness <= 10), so it fits a signed 16-bit lane.
+  const __m256i gain = _mm256_set1_epi32(face.gain[0] | (128 << 16));
+  const __m256i one_high = _mm256_set1_epi32(1 << 16);
   const int* texture = reinterpret_cast<const int*>(face.texture);
   for (int k = 0; k < n; k += 8) {
     const __m256 x = _mm256_loadu_ps(rx + k), y = _mm256_loadu_ps(ry + k);
     const __m256 iw = _mm256_div_ps(one, _mm256_fmadd_ps(W0, x, _mm256_fmadd_ps(W1, y, W2)));
     const __m256 uf = _mm256_mul_ps(_mm256_fmadd_ps(U0, x, _mm256_fmadd_ps(U1, y, U2)), iw);
     const __m256 vf = _mm256_mul_ps(_mm256_fmadd_ps(V0, x, _mm256_fmadd_ps(V1, y, V2)), iw);
-    const __m256i u = _mm256_and_si256(_mm256_cvttps_epi32(uf), u_mask);
-    const __m256i v = _mm256_and_si256(_mm256_cvttps_epi32(vf), v_mask);
-    const __m256i tile = _mm256_or_si256(_mm256_sll_epi32(_mm256_srli_epi32(v, 3), tile_row_shift),
-                                         _mm256_slli_epi32(_mm256_srli_epi32(u, 3), 6));
-    const __m256i within = _mm256_or_si256(_mm256_slli_epi32(_mm256_and_si256(v, seven), 3),
-                                           _mm256_and_si256(u, seven));
-    const __m256i texel = _mm256_and_si256(
-        _mm256_i32gather_epi32(texture, _mm256_or_si256(tile, within), 1), byte);
-    const __m256i lit = _mm256_min_epi32(
-        _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(texel, gain), half), 8), byte);
-    store_bytes(out + k, pack_bytes(lit), std::min(8, n - k));
+    // The tiled index (WoodTexture::tiled_index) of u = 8 a + b, v = 8 c + d (wrapped) is
+    // 64 (c 2^(width_log2 - 3) + a) + 8 d + b = (8 c) 2^width_log2 + ((8 a) | d) 8 + b.
+    const __m256i u = _mm256_cvttps_epi32(uf), v = _mm256_cvttps_epi32(vf);
+    const __m256i index = _mm256_or_si256(
+        _mm256_or_si256(_mm256_and_si256(u, seven),
+                        _mm256_slli_epi32(_mm256_or_si256(_mm256_and_si256(u, u_tiles),
+                                                          _mm256_and_si256(v, seven)), 3)),
+        _mm256_sllv_epi32(_mm256_and_si256(v, v_tiles), width_log2));
+    // (texel, 1) . (gain, 128) in 16-bit pairs is texel * gain + 128: one multiply-add
+    // instead of a 32-bit multiply (two slow uops) and an add.
+    const __m256i texel = _mm256_or_si256(
+        _mm256_and_si256(_mm256_i32gather_epi32(texture, index, 1), byte),
+        one_high);
+    // At most 255 * 2560 / 256: pack_bytes saturates it to 255.
+    const __m256i lit = _mm256_srli_epi32(_mm256_madd_epi16(texel, gain), 8);
+    store_bytes(out + k, pack_bytes(lit), std::min(8, n - k), end);
   }
 }
 
@@ -126,13 +144,14 @@ __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, 
 // `ink` (padded to whole blocks), and with `grey` the blended grey bytes.
 __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, const float* rx,
                                                   const float* ry, int n, float* paper,
-                                                  float* ink, std::uint8_t* grey) {
+                                                  float* ink, std::uint8_t* grey,
+                                                  const std::uint8_t* end) {
   const __m256 U0 = _mm256_set1_ps(face.forms.U[0]), U1 = _mm256_set1_ps(face.forms.U[1]);
   const __m256 U2 = _mm256_set1_ps(face.forms.U[2]), V0 = _mm256_set1_ps(face.forms.V[0]);
   const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
   const __m256 W0 = _mm256_set1_ps(face.forms.W[0]), W1 = _mm256_set1_ps(face.forms.W[1]);
   const __m256 W2 = _mm256_set1_ps(face.forms.W[2]);
-  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps(), half = _mm256_set1_ps(0.5f);
+  const __m256 one = _mm256_set1_ps(1.0f), half = _mm256_set1_ps(0.5f);
   const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
   const __m256 inv_aa = _mm256_set1_ps(1.0f / face.aa);
   const __m256 paper_half = _mm256_set1_ps(static_cast<float>(label::kPaper / 2));
@@ -144,7 +163,7 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
   const int stride = edge + 2;  // the glyph level's zero frame
   const __m256 texels = _mm256_set1_ps(static_cast<float>(edge));
   const __m256 lowest = _mm256_set1_ps(-1.0f), highest = _mm256_set1_ps(edge - 0.001f);
-  const __m256 inv_255 = _mm256_set1_ps(1.0f / 255.0f), full = _mm256_set1_ps(255.0f);
+  const __m256 inv_255 = _mm256_set1_ps(1.0f / 255.0f);
   const __m256i strides = _mm256_set1_epi32(stride), byte = _mm256_set1_epi32(255);
   const int* texture = reinterpret_cast<const int*>(face.texture);
   const __m256 base = _mm256_set1_ps(face.base[0]), paper_colour = _mm256_set1_ps(face.paper[0]);
@@ -188,8 +207,10 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
     }
     const __m256 surface = _mm256_fmadd_ps(_mm256_sub_ps(paper_colour, base), p, base);
     const __m256 value = _mm256_add_ps(_mm256_fmadd_ps(_mm256_sub_ps(ink_colour, surface), i, surface), half);
-    const __m256i lanes = _mm256_cvttps_epi32(_mm256_min_ps(_mm256_max_ps(value, zero), full));
-    store_bytes(grey + k, pack_bytes(lanes), std::min(8, n - k));
+    // Lit colours are at most 2550 grey levels: pack_bytes saturates exactly as a clamp to
+    // [0, 255] before truncation would (a value in (-1, 0) truncates to 0 either way).
+    const __m256i lanes = _mm256_cvttps_epi32(value);
+    store_bytes(grey + k, pack_bytes(lanes), std::min(8, n - k), end);
   }
 }
 #endif
@@ -199,10 +220,11 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
 template <int kChannels, bool kAvx2>
 COGBAXTER_INLINE void shade_wood(const ShadedFace& face, const float* __restrict rx,
                                  const float* __restrict ry, int n,
-                                 std::int32_t* __restrict index, std::uint8_t* __restrict out) {
+                                 std::int32_t* __restrict index, std::uint8_t* __restrict out,
+                                 [[maybe_unused]] const std::uint8_t* end) {
 #if defined(COGBAXTER_AVX2_PASS)
   if constexpr (kAvx2 && kChannels == 1) {
-    wood_grey_avx2(face, rx, ry, n, out);
+    wood_grey_avx2(face, rx, ry, n, out, end);
     return;
   }
 #endif
@@ -257,9 +279,9 @@ COGBAXTER_INLINE void shade_label(const ShadedFace& face, const float* __restric
 #if defined(COGBAXTER_AVX2_PASS)
   if constexpr (kAvx2) {
     if constexpr (kChannels == 1) {
-      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, out);
+      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, out, frame_end(job));
     } else {
-      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, nullptr);
+      label_avx2(face, rx, ry, n, job.row_paper, job.row_ink, nullptr, nullptr);
       blend_label<kChannels>(face, job.row_paper, job.row_ink, n, out);
     }
     return;
@@ -332,7 +354,7 @@ COGBAXTER_INLINE void shade_span(const ShadeJob& job, FaceId id, const float* rx
       fill<kChannels>(out, n, face.flat);
       break;
     case Shading::kWood:
-      shade_wood<kChannels, kAvx2>(face, rx, ry, n, job.row_index, out);
+      shade_wood<kChannels, kAvx2>(face, rx, ry, n, job.row_index, out, frame_end(job));
       break;
     case Shading::kLabel:
       shade_label<kChannels, kAvx2>(face, rx, ry, n, job, out);
@@ -340,9 +362,21 @@ COGBAXTER_INLINE void shade_span(const ShadeJob& job, FaceId id, const float* rx
   }
 }
 
+// With lens distortion: output row y's ids, read from the visibility raster through the
+// gather runs, into `to`.
+COGBAXTER_INLINE void gather_ids(const ShadeJob& job, int y, FaceId* to) {
+  for (std::int32_t r = job.row_start[y]; r < job.row_start[y + 1]; ++r) {
+    const GatherRun& run = job.runs[r];
+    copy_ids(job.ids + run.source, run.length, to + run.x);
+  }
+}
+
 template <int kChannels, bool kAvx2>
 COGBAXTER_INLINE void shade_rows(const ShadeJob& job) {
   const int width = job.width;
+  FaceId* current = job.row_ids;
+  FaceId* next = job.row_ids + width + kIdPadding;
+  if (job.runs != nullptr) gather_ids(job, 0, next);
   for (int y = 0; y < job.height; ++y) {
     const std::size_t row = static_cast<std::size_t>(y) * width;
     std::uint8_t* line = job.out + row * kChannels;
@@ -358,11 +392,12 @@ COGBAXTER_INLINE void shade_rows(const ShadeJob& job) {
     }
     const FaceId* ids;
     if (job.runs != nullptr) {
-      for (std::int32_t r = job.row_start[y]; r < job.row_start[y + 1]; ++r) {
-        const GatherRun& run = job.runs[r];
-        copy_ids(job.ids + run.source, run.length, job.row_ids + run.x);
-      }
-      ids = job.row_ids;
+      // Row y was gathered one row ago; gather row y + 1 now, into the other buffer. Reading
+      // ids straight after copying them stalls: the unaligned reads of the run search
+      // straddle the copy's stores while those are still in flight.
+      std::swap(current, next);
+      if (y + 1 < job.height) gather_ids(job, y + 1, next);
+      ids = current;
     } else {
       ids = job.ids + row;
     }
