@@ -9,7 +9,8 @@ README = Path(__file__).resolve().parents[3] / "README.md"
 
 
 def test_spatial_example_picks_up_the_block():
-    section = README.read_text(encoding="utf-8").split("## Spatial (Bullet scene)", 1)[1]
+    text = README.read_text(encoding="utf-8")
+    section = text.split("## The Bullet scene: `cogbaxter.spatial`", 1)[1]
     code = re.search(r"```python\n(.*?)```", section, re.DOTALL).group(1)
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
