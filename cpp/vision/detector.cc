@@ -25,7 +25,7 @@ constexpr int kGrid = 16;           // glyph sampling grid, cells per side
 constexpr int kCells = kGrid * kGrid;
 constexpr int kTile = 4;            // candidate-stage tiles, decimated pixels
 constexpr double kDarkRatio = 0.4;  // a tile region holds ink if its min <= this * its max
-static_assert(kDarkRatio == 0.4, "find_candidates tests 5 lo <= 2 hi");
+static_assert(kDarkRatio == 0.4, "kernels::ink_on_paper tests 5 lo <= 2 hi");
 // Thresholds sit between a region's darkest and brightest values in the log domain (offset
 // by kLogOffset grey levels so that noise near black does not dominate), a little towards the
 // bright end: reflectance ratios, not differences, separate ink from paper under uneven light.
@@ -386,6 +386,8 @@ bool Detector::find_candidates() {
   const int min_contrast = static_cast<int>(std::ceil(config_.min_contrast));
   std::uint8_t* lo = column_min_.data();  // reused: the 3x3 minimum and maximum of a tile row
   std::uint8_t* hi = column_max_.data();
+  tile_ink_.resize(static_cast<std::size_t>(tw));
+  std::uint8_t* ink = tile_ink_.data();  // 1 where a tile of the row holds ink on paper
   for (int ty = 0; ty < th; ++ty) {
     const std::size_t up = static_cast<std::size_t>(std::max(0, ty - 1)) * tw;
     const std::size_t here = static_cast<std::size_t>(ty) * tw;
@@ -394,10 +396,23 @@ bool Detector::find_candidates() {
                        spread_max_.data() + up, spread_max_.data() + here, spread_max_.data() + down,
                        tw, lo, hi);
     std::uint8_t* thr = tile_thr_.data() + here;
-    for (int tx = 0; tx < tw; ++tx) {
-      const bool ink_on_paper = hi[tx] - lo[tx] >= min_contrast && 5 * lo[tx] <= 2 * hi[tx];  // lo <= kDarkRatio * hi
-      thr[tx] = ink_on_paper ? thresholds[lo[tx] * 256 + hi[tx]] : 0;
-      contrast_tiles += ink_on_paper;
+    kernels::ink_on_paper(lo, hi, tw, min_contrast, ink);
+    // Most tiles have no contrast, and those that do come in clusters: eight flags are tested
+    // at once, and the threshold table (64 KiB, more than L1) is read only where needed.
+    int tx = 0;
+    for (; tx + 8 <= tw; tx += 8) {
+      std::uint64_t eight;
+      std::memcpy(&eight, ink + tx, 8);
+      if (eight == 0) {
+        std::memset(thr + tx, 0, 8);
+        continue;
+      }
+      contrast_tiles += __builtin_popcountll(eight);  // flags are 0 or 1
+      for (int k = tx; k < tx + 8; ++k) thr[k] = ink[k] ? thresholds[lo[k] * 256 + hi[k]] : 0;
+    }
+    for (; tx < tw; ++tx) {
+      thr[tx] = ink[tx] ? thresholds[lo[tx] * 256 + hi[tx]] : 0;
+      contrast_tiles += ink[tx];
     }
   }
   statistics_.contrast_tiles = contrast_tiles;

@@ -195,7 +195,7 @@ class Detector {
   cv::Mat decimated_;
   cv::Mat binary_;
   std::vector<std::uint8_t> tile_min_, tile_max_, tile_thr_, column_min_, column_max_;
-  std::vector<std::uint8_t> spread_min_, spread_max_;
+  std::vector<std::uint8_t> spread_min_, spread_max_, tile_ink_;
   std::vector<double> undistorted_;  // normalised x, y on a grid of pixels (distortion only)
   int undistort_columns_ = 0, undistort_rows_ = 0;
   BlobFinder blob_finder_;

@@ -82,6 +82,17 @@ void min3_max3(const std::uint8_t* __restrict lo_a, const std::uint8_t* __restri
 }
 
 COGBAXTER_KERNEL
+void ink_on_paper(const std::uint8_t* __restrict lo, const std::uint8_t* __restrict hi, int n,
+                  int min_contrast, std::uint8_t* __restrict flags) {
+  // In 16-bit lanes: 5 * 255 does not fit a byte, and the result is one byte per lane again.
+  const std::int16_t contrast = static_cast<std::int16_t>(min_contrast);
+  for (int x = 0; x < n; ++x) {
+    const std::int16_t l = lo[x], h = hi[x];
+    flags[x] = static_cast<std::uint8_t>((h - l >= contrast) & (5 * l <= 2 * h));
+  }
+}
+
+COGBAXTER_KERNEL
 void below(const std::uint8_t* __restrict row, const std::uint8_t* __restrict threshold, int n,
            std::uint8_t* __restrict out) {
   for (int x = 0; x < n; ++x) out[x] = row[x] < threshold[x] ? 255 : 0;

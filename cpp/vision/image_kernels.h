@@ -31,6 +31,11 @@ void min3_max3(const std::uint8_t* lo_a, const std::uint8_t* lo_b, const std::ui
                const std::uint8_t* hi_a, const std::uint8_t* hi_b, const std::uint8_t* hi_c,
                int n, std::uint8_t* lo, std::uint8_t* hi);
 
+/// flags[x] = 1 where a region with darkest value lo[x] and brightest hi[x] holds ink on
+/// paper (hi - lo >= min_contrast and 5 lo <= 2 hi, i.e. lo <= 0.4 hi), else 0.
+void ink_on_paper(const std::uint8_t* lo, const std::uint8_t* hi, int n, int min_contrast,
+                  std::uint8_t* flags);
+
 /// out[x] = 255 where row[x] < threshold[x], else 0.
 void below(const std::uint8_t* row, const std::uint8_t* threshold, int n, std::uint8_t* out);
 
