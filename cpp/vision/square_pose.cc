@@ -36,12 +36,6 @@ bool unit_square_to(const std::array<Eigen::Vector2d, 4>& p, Eigen::Matrix3d* H)
   return H->allFinite();
 }
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d S;
-  S << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return S;
-}
-
 // The rotation taking the optical axis e_z onto the unit vector s.
 Eigen::Matrix3d rotation_onto(const Eigen::Vector3d& s) {
   const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ().cross(s);
@@ -90,15 +84,18 @@ void gauss_newton(Eigen::Isometry3d* X, const Eigen::Vector2d* model, const Eige
       const Eigen::Vector3d P = Rm + t;
       if (!(P.z() > 0.0)) return;
       const double iz = 1.0 / P.z();
-      Eigen::Matrix<double, 2, 3> dproj;
-      dproj << iz, 0.0, -P.x() * iz * iz, 0.0, iz, -P.y() * iz * iz;
-      // A rotation perturbation exp(w) R moves Rm by w x Rm.
-      Eigen::Matrix<double, 3, 6> dP;
-      dP << -skew(Rm), Eigen::Matrix3d::Identity();
-      const Eigen::Matrix<double, 2, 6> J = dproj * dP;
-      const Eigen::Vector2d r = P.head<2>() * iz - image[i];
-      JtJ += J.transpose() * J;
-      Jtr += J.transpose() * r;
+      const double x = P.x() * iz, y = P.y() * iz;
+      // The two rows of d(projection)/d(w, t), written out: a rotation perturbation exp(w) R
+      // moves Rm by w x Rm, and the projection's derivative is (1/z) [1, 0, -x; 0, 1, -y].
+      // Spelt out rather than as Eigen's 2x3 times 3x6 product, which does not fold away the
+      // zeros; this runs for every point of every Gauss-Newton step.
+      const double a = Rm.x(), b = Rm.y(), c = Rm.z();
+      Eigen::Matrix<double, 6, 1> ju, jv;
+      ju << -x * b * iz, (c + x * a) * iz, -b * iz, iz, 0.0, -x * iz;
+      jv << (-c - y * b) * iz, y * a * iz, a * iz, 0.0, iz, -y * iz;
+      const double ru = x - image[i].x(), rv = y - image[i].y();
+      JtJ.noalias() += ju * ju.transpose() + jv * jv.transpose();
+      Jtr.noalias() += ju * ru + jv * rv;
     }
     const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(JtJ);
     if (llt.info() != Eigen::Success) return;
