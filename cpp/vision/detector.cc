@@ -646,6 +646,26 @@ bool Detector::reject(const Candidate& candidate, Rejection why) {
   return false;
 }
 
+bool Detector::inside_found_ring(const Candidate& candidate) const {
+  // The hole of a found ring: its refined corners shrunk about their centre to the ring's
+  // inner edge (perspective shifts that by a fraction of a pixel at a label's size). A glyph
+  // candidate's corners lie within the glyph box, well inside it; no other label can.
+  constexpr double kHole = label::kRingInner / label::kRingOuter;
+  return std::any_of(found_.begin(), found_.end(), [&](const Detection& d) {
+    const Eigen::Vector2d centre = 0.25 * (d.corners[0] + d.corners[1] + d.corners[2] + d.corners[3]);
+    std::array<Eigen::Vector2d, 4> hole;
+    for (int k = 0; k < 4; ++k) hole[k] = centre + kHole * (d.corners[k] - centre);
+    for (const Eigen::Vector2d& p : candidate.corners) {
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector2d edge = hole[(k + 1) % 4] - hole[k], to = p - hole[k];
+        // Clockwise in the image (y down): the inside is where this cross product is positive.
+        if (edge.x() * to.y() - edge.y() * to.x() <= 0.0) return false;
+      }
+    }
+    return true;
+  });
+}
+
 bool Detector::refine(const Candidate& candidate, Detection* detection) {
   const std::array<Eigen::Vector2d, 4> model = square_corners(label::kRingOuter);
   // Whether every sample of the label (its paper reaches 0.9 / 0.7 of the ring's size, with a
@@ -884,6 +904,13 @@ std::vector<Detection> Detector::detect(const std::uint8_t* image, int channels,
   found_.clear();
   if (find_candidates()) {
     for (const Candidate& candidate : candidates_) {
+      // A glyph that simplifies to a quadrilateral (O, B, D at a distance) would otherwise be
+      // refined almost to the end before its missing ring rejects it. Candidates come in scan
+      // order of their top pixel, so a label's ring is refined before its glyph.
+      if (inside_found_ring(candidate)) {
+        reject(candidate, Rejection::kGlyph);
+        continue;
+      }
       Detection detection;
       if (refine(candidate, &detection)) found_.push_back(detection);
     }

@@ -15,7 +15,8 @@
 //     through the camera model, and fitted with straight lines; the corners are the lines'
 //     intersections. Sides that are not straight (occlusion) reject the candidate.
 //  3. Verification: the ring must be dark and the paper outside and inside it light all the
-//     way round, or the face is treated as partially occluded and rejected.
+//     way round, or the face is treated as partially occluded and rejected. A candidate
+//     inside the ring of a face already found (its glyph) is dropped before stage 2.
 //  4. Identity: a 16x16 grid of ink coverage over the glyph area is compared (normalised
 //     cross-correlation) with each alphabet glyph in its four quarter turns. The symbol is
 //     unknown if the best score is below min_score or if another printable glyph (one that
@@ -105,8 +106,9 @@ enum class Rejection : int {
   kOblique = 4,       ///< seen at more than max_view_angle
   kMerged = 5,        ///< a second face of a block already reported
   kAmbiguous = 6,     ///< the face's tilt (and so the block centre) is not determined
+  kGlyph = 7,         ///< inside the ring of a label already found: that label's glyph
 };
-constexpr int kRejectionCount = 7;
+constexpr int kRejectionCount = 8;
 
 /// What happened to the candidates of the last frame, for diagnosis and benchmarks.
 struct DetectorStatistics {
@@ -181,6 +183,8 @@ class Detector {
                  std::array<Eigen::Vector2d, 4>* normalized, double* rms);
   bool refine(const Candidate& candidate, Detection* detection);
   bool reject(const Candidate& candidate, Rejection why);
+  // Whether the candidate lies wholly inside the ring of a face found in this frame.
+  bool inside_found_ring(const Candidate& candidate) const;
   // Bilinear sample of the frame at (x, y), clamped at the border unless inside_.
   float sample(float x, float y) const;
 

@@ -7,6 +7,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <iterator>
 #include <string>
 
 #include "common/numpy.h"
@@ -354,7 +355,8 @@ void register_vision(py::module_& m) {
           "statistics",
           [](const Detector& d) {
             static const char* const kNames[] = {"contrast", "edges",  "straightness", "occluded",
-                                                 "oblique",  "merged", "ambiguous"};
+                                                 "oblique",  "merged", "ambiguous",    "glyph"};
+            static_assert(std::size(kNames) == cogbaxter::vision::kRejectionCount);
             const cogbaxter::vision::DetectorStatistics& s = d.statistics();
             py::dict counts;
             counts["contrast_tiles"] = s.contrast_tiles;

@@ -127,7 +127,7 @@ class Detector:
         Returns:
             Counts (``contrast_tiles``, ``candidates``, then rejections by reason:
             ``contrast``, ``edges``, ``straightness``, ``occluded``, ``oblique``, ``merged``,
-            ``ambiguous``)
+            ``ambiguous``, ``glyph``: inside the ring of a label found in the frame)
             and each rejected candidate as ``(reason, x, y)``, its centre in pixels.
         """
         counts, rejections = self._core.statistics()

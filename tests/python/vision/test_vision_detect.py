@@ -97,6 +97,21 @@ def test_partly_occluded_faces_are_not_reported(
     assert all(reason in counts for reason, _, _ in rejections)
 
 
+def test_a_glyph_inside_a_found_ring_is_not_refined(
+    renderer: vision.Renderer, detector: vision.Detector
+) -> None:
+    """Close up, B's glyph outline simplifies to a quadrilateral: it is set aside as the
+    found label's glyph (one ``glyph`` rejection at the label's centre), not refined."""
+    builder = table_scene()
+    builder.add_block("B", on_table(0.75, 0.0, yaw=0.2))
+    detections = detector.detect(render(renderer, builder.build(), down_camera(height=0.3)))
+    assert [d.letter for d in detections] == ["B"]
+    counts, rejections = detector.statistics()
+    assert counts["glyph"] == 1 and counts["occluded"] == 0
+    [(_, x, y)] = [r for r in rejections if r[0] == "glyph"]
+    assert np.linalg.norm(np.array([x, y]) - detections[0].corners.mean(axis=0)) < 2.0
+
+
 def test_touching_neighbours_are_separated(
     renderer: vision.Renderer, detector: vision.Detector
 ) -> None:
