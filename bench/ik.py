@@ -18,6 +18,12 @@ Run scripts/setup first (it builds ik_bench under build/<wheel tag>/bench).
 
 from __future__ import annotations
 
+import os
+
+# One thread means one: numpy's BLAS worker threads would otherwise spin beside the timed
+# loop (they must be limited before numpy loads).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import itertools
 import json

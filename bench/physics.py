@@ -20,6 +20,12 @@ with their p10-p90 spread, and each setting's ratio to the baseline.
 
 from __future__ import annotations
 
+import os
+
+# One thread means one: numpy's BLAS worker threads would otherwise spin beside the timed
+# loop (they must be limited before numpy loads).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import statistics
 import time

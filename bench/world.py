@@ -18,6 +18,12 @@ nothing else), as a ratio. The target is 20x real time on one core.
 
 from __future__ import annotations
 
+import os
+
+# One thread means one: numpy's BLAS worker threads would otherwise spin beside the timed
+# loop (they must be limited before numpy loads).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import argparse
 import math
 import statistics
