@@ -67,8 +67,8 @@ class CognitiveHierarchy:
         nodes: the nodes in declaration order; node ``i`` of every per-node table.
         external: N₀.
         connections: F, in declaration order.
-        sensing_order: node indices in a linear extension of the sensing graph (N₀ first);
-            the action update uses it reversed.
+        sensing_order: node indices in a linear extension of the sensing graph (N₀ first).
+        action_order: the same reversed, a linear extension of the action graph (N₀ last).
         lower: for each node index, ``(j, φ)`` for every connection from a lower node j.
         upper: for each node index, ``(j, ψ)`` for every connection to an upper node j.
     """
@@ -106,6 +106,7 @@ class CognitiveHierarchy:
         self._check_acyclic()
         self._check_unique_source()
         self.sensing_order: tuple[int, ...] = self._topological_order()
+        self.action_order: tuple[int, ...] = self.sensing_order[::-1]
 
     def node(self, name: str) -> CognitiveNode[Any, Any, Any, Any]:
         """The node called ``name``.

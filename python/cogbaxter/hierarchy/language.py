@@ -108,6 +108,14 @@ class OfType(Domain):
     def __contains__(self, item: object) -> bool:
         return isinstance(item, self.kind) and (self.predicate is None or self.predicate(item))
 
+    def outsider(self, values: frozenset[Any]) -> tuple[Any] | None:
+        # The membership test inlined: this runs for every checked set in every cycle.
+        kind, predicate = self.kind, self.predicate
+        for value in values:
+            if not isinstance(value, kind) or (predicate is not None and not predicate(value)):
+                return (value,)
+        return None
+
     def __str__(self) -> str:
         return self.description
 

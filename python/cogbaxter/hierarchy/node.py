@@ -196,12 +196,20 @@ class CognitiveNode(Generic[S, A, T, O]):
         """
         assert self.select_policy is not None  # set in __post_init__
         policy = self.select_policy(task_parameters)
+        self.check_policy(policy, task_parameters)
+        return policy
+
+    def check_policy(self, policy: Policy[S, A], task_parameters: frozenset[T]) -> None:
+        """Checks that ``policy``, selected for ``task_parameters``, is one of Π.
+
+        Raises:
+            LanguageError: if it is not one of the node's policies.
+        """
         if policy not in self.policies:  # type: ignore[operator]
             raise LanguageError(
                 f"node {self.name!r}: policy selection returned {policy!r} for task "
                 f"parameters {set(task_parameters)!r}, which is not one of its policies"
             )
-        return policy
 
     def __repr__(self) -> str:
         return f"CognitiveNode({self.name!r})"

@@ -144,7 +144,7 @@ def _act(
         assert node.select_policy is not None  # set by CognitiveNode
         policy = node.select_policy(task_parameters)
         if policy is not qi.policy:  # the current policy is known to be one of Π
-            policy = node.policy_for(task_parameters)
+            node.check_policy(policy, task_parameters)
     else:
         policy = qi.policy
     actions = policy.act(qi.belief)
@@ -161,7 +161,7 @@ def _act(
 def _indices(x: ActiveHierarchy, order: Sequence[str] | None, reverse: bool) -> Sequence[int]:
     h = x.hierarchy
     if order is None:
-        return h.sensing_order[::-1] if reverse else h.sensing_order
+        return h.action_order if reverse else h.sensing_order
     sensing = list(order)[::-1] if reverse else list(order)
     if not h.is_sensing_order(sensing):
         graph = "action" if reverse else "sensing"
@@ -169,6 +169,39 @@ def _indices(x: ActiveHierarchy, order: Sequence[str] | None, reverse: bool) -> 
             f"{list(order)} is not a linear extension of the {graph} graph's partial order"
         )
     return [h.index[name] for name in order]
+
+
+def _sensing_pass(
+    h: CognitiveHierarchy,
+    plan: tuple[_NodePlan, ...],
+    q: list[ActiveNode],
+    indices: Sequence[int],
+    observer: Observer | None,
+) -> None:
+    """Definition 5 for each node of ``indices`` in turn, replacing its entry of ``q``."""
+    for i in indices:
+        sensed = _sense(h, plan[i], q, i)
+        if sensed is not None:
+            q[i] = sensed[0]
+            if observer is not None:
+                observer.on_sensing(h.nodes[i].name, sensed[1], sensed[0].belief)
+
+
+def _action_pass(
+    h: CognitiveHierarchy,
+    plan: tuple[_NodePlan, ...],
+    q: list[ActiveNode],
+    indices: Sequence[int],
+    observer: Observer | None,
+) -> None:
+    """Definition 7 for each node of ``indices`` in turn, replacing its entry of ``q``."""
+    for i in indices:
+        acted, task_parameters = _act(h, plan[i], q, i)
+        q[i] = acted
+        if observer is not None:
+            observer.on_action(
+                h.nodes[i].name, task_parameters, acted.policy, acted.actions, acted.belief
+            )
 
 
 def sensing_update_node(x: ActiveHierarchy, name: str) -> ActiveHierarchy:
@@ -203,14 +236,8 @@ def sensing_update(
         LanguageError: if a node receives or produces a value outside its language.
     """
     h = x.hierarchy
-    plan = _plan(h)
     q = list(x.active)
-    for i in _indices(x, order, reverse=False):
-        sensed = _sense(h, plan[i], q, i)
-        if sensed is not None:
-            q[i] = sensed[0]
-            if observer is not None:
-                observer.on_sensing(h.nodes[i].name, sensed[1], sensed[0].belief)
+    _sensing_pass(h, _plan(h), q, _indices(x, order, reverse=False), observer)
     return ActiveHierarchy._of(h, tuple(q))
 
 
@@ -232,15 +259,8 @@ def action_update(
         LanguageError: if a node receives or produces a value outside its language.
     """
     h = x.hierarchy
-    plan = _plan(h)
     q = list(x.active)
-    for i in _indices(x, order, reverse=True):
-        acted, task_parameters = _act(h, plan[i], q, i)
-        q[i] = acted
-        if observer is not None:
-            observer.on_action(
-                h.nodes[i].name, task_parameters, acted.policy, acted.actions, acted.belief
-            )
+    _action_pass(h, _plan(h), q, _indices(x, order, reverse=True), observer)
     return ActiveHierarchy._of(h, tuple(q))
 
 
@@ -252,7 +272,14 @@ def update(x: ActiveHierarchy, observer: Observer | None = None) -> ActiveHierar
         observer: told what every node observed, believed, selected and did, then given the
             new active hierarchy (``on_update``). ``None`` costs nothing.
     """
-    y = action_update(sensing_update(x, observer=observer), observer=observer)
+    # Both passes over one list of active nodes: the same as composing the two functions
+    # (Theorem 3's test checks it) without building the intermediate hierarchy.
+    h = x.hierarchy
+    plan = _plan(h)
+    q = list(x.active)
+    _sensing_pass(h, plan, q, h.sensing_order, observer)
+    _action_pass(h, plan, q, h.action_order, observer)
+    y = ActiveHierarchy._of(h, tuple(q))
     if observer is not None:
         observer.on_update(y)
     return y
