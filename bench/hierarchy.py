@@ -105,6 +105,9 @@ def measure(name: str, h: CognitiveHierarchy, cycles: int, repeats: int) -> None
         direct_times += time_per_cycle(lambda: cycle(beliefs, actions), cycles, 1)
     n = len(h.nodes)
     f, d = statistics.median(framework_times), statistics.median(direct_times)
+    # The overhead is a small difference of two noisy times: the median of the paired
+    # differences (each pair run back to back, under the same load) is the steadier figure.
+    overhead = statistics.median(a - b for a, b in zip(framework_times, direct_times, strict=True))
 
     def spread(xs: list[float]) -> str:
         q = statistics.quantiles(xs, n=10)
@@ -120,7 +123,7 @@ def measure(name: str, h: CognitiveHierarchy, cycles: int, repeats: int) -> None
         f"({spread(direct_times)})"
     )
     print(
-        f"  framework overhead: {(f - d) / n * 1e6:9.2f} µs per node per cycle "
+        f"  framework overhead: {overhead / n * 1e6:9.2f} µs per node per cycle "
         f"(target < 5), Update/baseline = {f / d:.2f}x"
     )
 
@@ -131,7 +134,7 @@ def main() -> None:
     parser.add_argument("--layers", type=int, default=7)
     parser.add_argument("--width", type=int, default=7)
     args = parser.parse_args()
-    repeats, cycles = (5, 50) if args.quick else (21, 400)
+    repeats, cycles = (5, 50) if args.quick else (41, 200)
     measure("parking", parking_hierarchy(ParkingSettings()), cycles, repeats)
     measure(
         f"layered {args.layers}x{args.width}", layered(args.layers, args.width), cycles, repeats

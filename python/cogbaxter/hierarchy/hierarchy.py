@@ -107,6 +107,9 @@ class CognitiveHierarchy:
         self._check_unique_source()
         self.sensing_order: tuple[int, ...] = self._topological_order()
         self.action_order: tuple[int, ...] = self.sensing_order[::-1]
+        # What the process model needs of each node, built by it on first use and kept here
+        # so that a cycle finds it with one attribute read.
+        self._process_plan: Any = None
 
     def node(self, name: str) -> CognitiveNode[Any, Any, Any, Any]:
         """The node called ``name``.

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
 from typing import Any, NamedTuple
-from weakref import WeakKeyDictionary
 
 from cogbaxter.hierarchy.active import ActiveHierarchy, ActiveNode
 from cogbaxter.hierarchy.errors import HierarchyError, LanguageError
@@ -54,11 +53,8 @@ class _NodePlan(NamedTuple):
     observations: Domain | None
 
 
-_plans: WeakKeyDictionary[CognitiveHierarchy, tuple[_NodePlan, ...]] = WeakKeyDictionary()
-
-
 def _plan(h: CognitiveHierarchy) -> tuple[_NodePlan, ...]:
-    plan = _plans.get(h)
+    plan: tuple[_NodePlan, ...] | None = h._process_plan
     if plan is None:
 
         def checked(domain: Domain) -> Domain | None:
@@ -76,7 +72,7 @@ def _plan(h: CognitiveHierarchy) -> tuple[_NodePlan, ...]:
             )
             for i, node in enumerate(h.nodes)
         )
-        _plans[h] = plan
+        h._process_plan = plan
     return plan
 
 
