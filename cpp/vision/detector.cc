@@ -758,9 +758,9 @@ bool Detector::refine(const Candidate& candidate, Detection* detection) {
     float* row = cells_.data() + (i / sub) * kGrid;
     if (inside_) {
       const std::uint8_t* data = grey_.ptr<std::uint8_t>();
-      const std::size_t step = grey_.step[0];
+      const std::size_t stride = grey_.step[0];
       for (int j = 0; j < n; ++j, X += dX, Y += dY, Z += dZ) {
-        row[j / sub] += bilinear_inside(data, step, X / Z, Y / Z);
+        row[j / sub] += bilinear_inside(data, stride, X / Z, Y / Z);
       }
     } else {
       for (int j = 0; j < n; ++j, X += dX, Y += dY, Z += dZ) row[j / sub] += bilinear(grey_, X / Z, Y / Z);
