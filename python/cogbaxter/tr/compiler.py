@@ -1109,18 +1109,28 @@ class Compiler:
 
     # -- queries --------------------------------------------------------------------------
 
+    def _entry(self, prefix: str, inputs: list[str]) -> tuple[str, _Env, int]:
+        """Starts a generated function of the inputs' values (i0, i1, ...): its name, its
+        variable environment and its first line (for bind_fast_locals)."""
+        code = self.code
+        name = code.fresh(prefix)
+        start = len(code.lines)
+        code.emit(f"def {name}({', '.join(f'i{n}' for n in range(len(inputs)))}):")
+        return name, _Env(code), start
+
+    def _bind_inputs(self, inputs: list[str], env: _Env) -> None:
+        """Binds each input variable to its argument, inside the function _entry began."""
+        for number, var in enumerate(inputs):
+            self.code.emit(f"{env.py(var)} = i{number}")
+            env.mark(var)
+
     def query(self, goal: t.Goal, inputs: list[str], outputs: list[str]) -> Callable[..., Any]:
         """A function of the inputs' values returning the outputs' values at the goal's first
         solution (a tuple), or None when it has none."""
         code = self.code
-        name = code.fresh("Q")
-        env = _Env(code)
-        start = len(code.lines)
-        code.emit(f"def {name}({', '.join(f'i{n}' for n in range(len(inputs)))}):")
+        name, env, start = self._entry("Q", inputs)
         with code.indent():
-            for number, var in enumerate(inputs):
-                code.emit(f"{env.py(var)} = i{number}")
-                env.mark(var)
+            self._bind_inputs(inputs, env)
             for var in outputs:
                 if not env.seen(var):
                     code.emit(f"{env.py(var)} = [None]")
@@ -1146,14 +1156,9 @@ class Compiler:
     def values(self, exprs: list[t.Expr], inputs: list[str]) -> Callable[..., tuple[Term, ...]]:
         """A function of the inputs' values returning the values of ``exprs``."""
         code = self.code
-        name = code.fresh("E")
-        env = _Env(code)
-        start = len(code.lines)
-        code.emit(f"def {name}({', '.join(f'i{n}' for n in range(len(inputs)))}):")
+        name, env, start = self._entry("E", inputs)
         with code.indent():
-            for number, var in enumerate(inputs):
-                code.emit(f"{env.py(var)} = i{number}")
-                env.mark(var)
+            self._bind_inputs(inputs, env)
             code.emit("_qm = len(TR)")
             code.emit("try:")
             with code.indent():
