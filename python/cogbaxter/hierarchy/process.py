@@ -76,10 +76,8 @@ def _plan(h: CognitiveHierarchy) -> tuple[_NodePlan, ...]:
     return plan
 
 
-def _reject(domain: Domain, values: frozenset[Any], node: str, which: str, source: str) -> None:
-    """Raises the LanguageError for values (from ``source``) that are not all in ``domain``."""
-    bad = domain.outsider(values)
-    assert bad is not None
+def _reject(domain: Domain, bad: tuple[Any], node: str, which: str, source: str) -> None:
+    """Raises the LanguageError for ``bad[0]``, a value from ``source`` outside ``domain``."""
     raise LanguageError(
         f"node {node!r}: {source} gave {bad[0]!r}, which is not in its {which} {domain}"
     )
@@ -109,9 +107,9 @@ def _sense(
             o = phi(q[j].belief)
             if type(o) is not frozenset:
                 o = frozenset(o)
-            if p.observations is not None and p.observations.outsider(o) is not None:
+            if p.observations is not None and (bad := p.observations.outsider(o)) is not None:
                 source = f"φ({h.nodes[j].name} -> {node.name})"
-                _reject(p.observations, o, node.name, "observations", source)
+                _reject(p.observations, bad, node.name, "observations", source)
             observations = observations | o if observations else o
     belief = node.observation_update(observations, qi.belief)
     if p.beliefs is not None and belief not in p.beliefs:
@@ -133,9 +131,10 @@ def _act(
                 t = psi(q[j].actions)
                 if type(t) is not frozenset:
                     t = frozenset(t)
-                if p.task_parameters is not None and p.task_parameters.outsider(t) is not None:
+                domain = p.task_parameters
+                if domain is not None and (bad := domain.outsider(t)) is not None:
                     source = f"ψ({h.nodes[j].name} -> {node.name})"
-                    _reject(p.task_parameters, t, node.name, "task parameters", source)
+                    _reject(domain, bad, node.name, "task parameters", source)
                 task_parameters = task_parameters | t if task_parameters else t
         assert node.select_policy is not None  # set by CognitiveNode
         policy = node.select_policy(task_parameters)
@@ -146,8 +145,8 @@ def _act(
     actions = policy.act(qi.belief)
     if type(actions) is not frozenset:
         actions = frozenset(actions)
-    if p.actions is not None and p.actions.outsider(actions) is not None:
-        _reject(p.actions, actions, node.name, "actions", f"policy {policy.name!r}")
+    if p.actions is not None and (bad := p.actions.outsider(actions)) is not None:
+        _reject(p.actions, bad, node.name, "actions", f"policy {policy.name!r}")
     belief = node.action_update(actions, qi.belief)
     if p.beliefs is not None and belief not in p.beliefs:
         _reject_belief(p.beliefs, belief, node.name, "its action update γ")
