@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import ast
+import os
 import runpy
 import sys
 from pathlib import Path
@@ -110,6 +111,11 @@ def main(argv: list[str] | None = None) -> int:
     except CogbaxterError as exc:
         print(f"cogbaxter: {exc}", file=sys.stderr)
         return 1
+    except BrokenPipeError:
+        # The reader went away (`cogbaxter run parking --table | head`): nothing is wrong.
+        # Point stdout at /dev/null so that flushing it at exit does not fail a second time.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

@@ -48,3 +48,18 @@ def test_bench_lists_the_benchmarks_and_rejects_unknown_ones(capsys):
 def test_bench_runs_a_benchmark_with_its_options(capsys):
     assert main(["bench", "hierarchy", "--quick", "--layers", "2", "--width", "2"]) == 0
     assert "framework overhead" in capsys.readouterr().out
+
+
+def test_a_reader_that_stops_early_is_no_error(tmp_path):
+    # `cogbaxter run parking --table | head -1`: the pipe closes while rows are still coming.
+    command = [sys.executable, "-m", "cogbaxter.cli", "run", "parking", "--table"]
+    command += ["--plot", str(tmp_path / "parking.png")]
+    with subprocess.Popen(
+        command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    ) as process:
+        assert process.stdout is not None and process.stderr is not None
+        assert process.stdout.readline()
+        process.stdout.close()
+        errors = process.stderr.read()
+        assert process.wait(timeout=60) == 0
+    assert "Traceback" not in errors
