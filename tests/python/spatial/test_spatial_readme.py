@@ -1,18 +1,12 @@
-"""The README's Spatial example runs as written and picks the block up."""
-
-import contextlib
-import io
-import re
-from pathlib import Path
-
-README = Path(__file__).resolve().parents[3] / "README.md"
+"""The Bullet scene's examples (docs/examples/spatial.py, tower.py) run and do what they say."""
 
 
-def test_spatial_example_picks_up_the_block():
-    text = README.read_text(encoding="utf-8")
-    section = text.split("## The Bullet scene: `cogbaxter.spatial`", 1)[1]
-    code = re.search(r"```python\n(.*?)```", section, re.DOTALL).group(1)
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        exec(compile(code, "README.md", "exec"), {})
-    assert out.getvalue().split() == ["HOLDING", "A"]
+def test_spatial_example_picks_up_the_block(run_example):
+    assert run_example("spatial.py").output.split() == ["HOLDING", "A"]
+
+
+def test_tower_example_stacks_b_on_a_on_the_table(run_example):
+    example = run_example("tower.py")
+    supports = {s.upper: s.lower for s in example.namespace["scene"].supports()}
+    assert supports == {"A": "shared_table", "B": "A"}
+    assert example.output.strip() == "[('A', 'shared_table'), ('B', 'A')]"

@@ -1,26 +1,17 @@
-"""The README's TR example runs as written and prints what its comments say."""
+"""The TR language's example (docs/examples/tr.py) runs and prints what its comments say."""
 
-import contextlib
-import io
-import re
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[3]
+EXAMPLE = Path(__file__).resolve().parents[3] / "docs" / "examples" / "tr.py"
 
 
-def test_the_tr_language_example_runs_and_prints_what_it_says(monkeypatch):
-    section = (ROOT / "README.md").read_text(encoding="utf-8").split("## The TR language", 1)[1]
-    code = re.search(r"```python\n(.*?)```", section, re.DOTALL).group(1)
+def test_the_tr_language_example_runs_and_prints_what_it_says(run_example):
     expected = [
         line.split("# ", 1)[1].strip()
-        for line in code.splitlines()
+        for line in EXAMPLE.read_text(encoding="utf-8").splitlines()
         if line.startswith("print(") and "# " in line
     ]
-    monkeypatch.chdir(ROOT)
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        exec(compile(code, "README.md", "exec"), {})
-    printed = out.getvalue().splitlines()
+    printed = run_example("tr.py").output.splitlines()
     assert len(printed) == len(expected) == 2
     assert printed[0] == expected[0]
     prefix = expected[1].replace("...", "").split(")")[0]
