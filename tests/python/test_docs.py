@@ -63,6 +63,14 @@ def test_every_example_shown_is_the_file_itself(page):
         assert code == file.read_text(encoding="utf-8"), f"{page_id(page)}: {path} differs"
 
 
+@pytest.mark.parametrize("page", PAGES, ids=page_id)
+def test_every_python_block_is_an_example_file_the_tests_run(page):
+    text = page.read_text(encoding="utf-8")
+    python_blocks = re.findall(r"^```python\n(.*?)^```", text, re.DOTALL | re.MULTILINE)
+    untested = [block.splitlines()[0] for block in python_blocks if not EXAMPLE_HEADER.match(block)]
+    assert not untested, f"{page_id(page)}: Python blocks not from docs/examples: {untested}"
+
+
 def test_every_example_file_is_shown_somewhere():
     shown = {path for page in PAGES for path, _ in shown_examples(page)}
     files = {str(f.relative_to(ROOT)) for f in EXAMPLES.iterdir() if f.is_file()}
