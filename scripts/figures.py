@@ -174,8 +174,8 @@ def hierarchy_figure(out: Path) -> None:
     edge_label(
         ax,
         (3.85, 5.15),
-        "φ: blocks seen (letter, position, yaw in base),\n"
-        "camera pose and intrinsics, gripper pose\nand state, effort, "
+        "φ: blocks seen with persistence 4 (letter,\nposition, yaw in base), "
+        "camera pose and\nintrinsics, gripper pose and state, effort,\n"
         "the goal's progress or failure",
         UP,
         "right",
