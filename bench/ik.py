@@ -5,7 +5,7 @@
    6-D pose at 1e-5 tolerance, 5 ms timeout. cogbaxter's solver and KDL's
    ChainIkSolverPos_NR_JL (one iteration per call, looped until success or timeout: TRAC-IK's
    "KDL" column) are timed by the C++ executable ``ik_bench``, alternating target by target.
-2. Top-down grasps over the three table surfaces of cogbaxter.world.layout, seeded from each
+2. Top-down grasps over the three table surfaces of cogbaxter.baxter.layout, seeded from each
    arm's home configuration: block positions at stack heights of 1..5 cubes, at 16 yaws,
    through the Python API (cube symmetry, and a given yaw), and the given-yaw targets again in
    C++ for both solvers.
@@ -38,8 +38,8 @@ from pathlib import Path
 import numpy as np
 
 from cogbaxter import kinematics
+from cogbaxter.baxter import layout
 from cogbaxter.kinematics import IkSolver
-from cogbaxter.world import layout
 
 ROOT = Path(__file__).resolve().parent.parent
 

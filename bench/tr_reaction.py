@@ -27,14 +27,15 @@ import statistics
 import time
 from pathlib import Path
 
+from cogbaxter.data import program_path
 from cogbaxter.scenarios.symbolic_loop import tower_task
 from cogbaxter.scenarios.towers_symbolic import scattered_layout
+from cogbaxter.symbolic_world import SymbolicWorld
 from cogbaxter.tr import Agent, load_file
 from cogbaxter.tr.naming import fact_to_term, term_to_action
-from cogbaxter.world.symbolic import SymbolicWorld
 
 ROOT = Path(__file__).resolve().parents[1]
-PROGRAM = ROOT / "python/cogbaxter/tr/programs/two_arm_towers.qlg"
+PROGRAM = program_path("two_arm_towers")
 ORACLE = ROOT / "tests/python/tr/oracle"
 REFERENCE_SCENE_MS = {"updates": 0.99, "all": 3.36}  # oracle README, this machine
 TOWERS = (("t1", "ABCDE", "left"), ("t2", "FGHIJ", "left"), ("t3", "KLMNOP", "right"))

@@ -16,15 +16,15 @@ import argparse
 import random
 import statistics
 import time
-from pathlib import Path
 
+from cogbaxter.data import program_path
 from cogbaxter.scenarios.symbolic_loop import tower_task
 from cogbaxter.scenarios.towers_symbolic import scattered_layout
+from cogbaxter.symbolic_world import Human, SymbolicWorld
 from cogbaxter.tr import Agent, load_file
 from cogbaxter.tr.naming import fact_to_term, term_to_action
-from cogbaxter.world.symbolic import Human, SymbolicWorld
 
-PROGRAM = Path(__file__).resolve().parents[1] / "python/cogbaxter/tr/programs/two_arm_towers.qlg"
+PROGRAM = program_path("two_arm_towers")
 TOWERS = (
     ("t1", "ABCD", "left"),
     ("t2", "EFGH", "left"),

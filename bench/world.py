@@ -32,12 +32,18 @@ from dataclasses import replace
 
 import numpy as np
 
+from cogbaxter.baxter.records import JointTargets
 from cogbaxter.kinematics import IkSolver, baxter_chain
-from cogbaxter.world.cameras import MODES
-from cogbaxter.world.human import EventKind, HumanSettings
-from cogbaxter.world.records import JointTargets
-from cogbaxter.world.scenario import Stack, WorldScenario, load_scenario
-from cogbaxter.world.simulation import BaxterWorld, WorldTiming
+from cogbaxter.world import (
+    MODES,
+    BaxterWorld,
+    EventKind,
+    HumanSettings,
+    Stack,
+    WorldScenario,
+    WorldTiming,
+    load_scenario,
+)
 
 EXTRA = (
     Stack("left_table", "DE", position=(0.36, 0.80), yaw=0.2),
@@ -66,7 +72,7 @@ def swing_targets(world: BaxterWorld) -> dict[str, list[JointTargets]]:
     targets = {}
     for arm, points in SWINGS.items():
         solver = IkSolver(baxter_chain(arm))
-        seed = np.array(world.scenario.homes[arm].joints)
+        seed = np.array(world.scenario.workspace.homes[arm].joints)
         targets[arm] = [
             JointTargets.of(arm, solver.solve_top_down(list(p), yaw=math.pi, seed=seed).q)
             for p in points

@@ -4,7 +4,3 @@ target_include_directories(cogbaxter_kinematics PUBLIC ${PROJECT_SOURCE_DIR}/cpp
 target_link_libraries(cogbaxter_kinematics
   PUBLIC Eigen3::Eigen cogbaxter::kdl
   PRIVATE cogbaxter::urdfdom cogbaxter::warnings)
-
-# The Baxter model ships inside the Python package (cogbaxter/data/baxter.urdf), where
-# cogbaxter.kinematics.baxter_urdf_path() finds it, editable installs included.
-install(FILES ${PROJECT_SOURCE_DIR}/urdf/baxter.urdf DESTINATION cogbaxter/data)

@@ -4,7 +4,9 @@
 the position of every key, so a value that parses but is wrong (a negative rate, an unknown
 table name, a misspelt key) is reported as ``file:line:column: message`` with the line and a
 caret, exactly like a syntax error. :class:`Section` reads a table field by field, checking
-types and ranges, and refuses keys it was not asked for.
+types and ranges (numbers must be finite: TOML's ``nan`` and ``inf`` pass no range check, so
+they are refused at the key), and refuses keys it was not asked for. Reading is linear in
+the file's size, however long a line or value.
 
 Example::
 
@@ -20,6 +22,7 @@ Example::
 from __future__ import annotations
 
 import difflib
+import math
 import re
 import tomllib
 from collections.abc import Callable, Iterable, Sequence
@@ -41,22 +44,89 @@ class _Required:
 REQUIRED: Any = _Required()
 """Default of a field that must be present."""
 
-_HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]]+?)\s*(\]\]?)\s*(#.*)?$")
-_KEY = re.compile(
-    r"""\s*((?:[A-Za-z0-9_-]+|"[^"]*"|'[^']*')(?:\s*\.\s*(?:[A-Za-z0-9_-]+|"[^"]*"|'[^']*'))*)\s*="""
-)
+_HEADER = re.compile(r"^\s*(\[\[?)([^\]]*)(\]\]?)\s*(#.*)?$")
+_KEY_PART = r"""(?:[A-Za-z0-9_-]+|"(?:\\.|[^"\\])*"|'[^']*')"""
+_KEY = re.compile(rf"\s*({_KEY_PART}(?:\s*\.\s*{_KEY_PART})*)\s*=")
+_BASIC_STRING_END = re.compile(r'[^"\\]*(?:\\.[^"\\]*)*"')
 
 
 def _split_key(dotted: str) -> tuple[str, ...]:
-    parts = re.findall(r"""[A-Za-z0-9_-]+|"[^"]*"|'[^']*'""", dotted)
+    parts = re.findall(_KEY_PART, dotted)
     return tuple(p[1:-1] if p[:1] in "\"'" else p for p in parts)
+
+
+def _string_end(line: str, start: int, quote: str) -> int:
+    """Index just past the string whose opening ``quote`` ends at ``start``; -1 if it does not
+    close on this line."""
+    if quote == '"':
+        match = _BASIC_STRING_END.match(line, start)
+        return -1 if match is None else match.end()
+    end = line.find(quote, start)
+    return -1 if end < 0 else end + len(quote)
+
+
+@dataclass
+class _LineScan:
+    """What one pass over (the rest of) a line found."""
+
+    keys: list[tuple[tuple[str, ...], int]] = field(default_factory=list)  # inline keys, index
+    balance: int = 0  # opened minus closed brackets and braces
+    open_string: str | None = None  # the quotes of a multi-line string left open
+
+
+def _scan(line: str, start: int, inline_keys: bool) -> _LineScan:
+    """Scans ``line`` from ``start`` once, skipping strings and comments: the bracket balance,
+    a multi-line string left open, and (with ``inline_keys``) the keys of inline tables with
+    their paths below the line's key. Each character is looked at a bounded number of times,
+    so that a long value costs linear time."""
+    scan = _LineScan()
+    openers: list[str] = []
+    prefixes: list[tuple[str, ...]] = []  # the key path of each open inline table
+    last: tuple[str, ...] = ()  # the latest inline key: the path of a table it opens
+    expect_key = False
+    i, n = start, len(line)
+    while i < n:
+        if expect_key:
+            expect_key = False
+            key = _KEY.match(line, i)
+            if key is not None:
+                last = (*prefixes[-1], *_split_key(key.group(1)))
+                scan.keys.append((last, key.start(1)))
+                i = key.end()
+                continue
+        c = line[i]
+        if c == "#":
+            break
+        if c in "\"'":
+            quote = c * 3 if line.startswith(c * 3, i) else c
+            end = _string_end(line, i + len(quote), quote)
+            if end < 0:
+                scan.open_string = quote if len(quote) == 3 else None
+                break
+            i = end
+            continue
+        if c in "[{":
+            scan.balance += 1
+            openers.append(c)
+            if c == "{" and inline_keys:
+                prefixes.append(last)
+                expect_key = True
+        elif c in "]}":
+            scan.balance -= 1
+            if openers and openers.pop() == "{" and prefixes:
+                last = prefixes.pop()
+        elif c == "," and inline_keys and openers and openers[-1] == "{":
+            expect_key = True
+        i += 1
+    return scan
 
 
 def _index_positions(text: str) -> dict[Key, tuple[int, int]]:
     """Maps key paths to the 1-based (line, column) where the key is written.
 
     Array-of-tables entries are numbered as tomllib numbers them; keys inside inline tables
-    are found too. Multi-line strings and arrays are skipped rather than misread.
+    are found too. Multi-line strings and arrays are skipped rather than misread. Every line
+    is scanned once, in time linear in its length.
     """
     positions: dict[Key, tuple[int, int]] = {}
     counts: dict[tuple[str, ...], int] = {}
@@ -68,10 +138,11 @@ def _index_positions(text: str) -> dict[Key, tuple[int, int]]:
             if in_string in line:
                 in_string = None
             continue
+        begin, inline = 0, False
         if depth == 0:
             header = _HEADER.match(line)
             if header and len(header.group(1)) == len(header.group(3)):
-                name = _split_key(header.group(2))
+                name = _split_key(header.group(2).strip())
                 if header.group(1) == "[[":
                     counts[name] = counts.get(name, -1) + 1
                     table = (*_resolve(name, counts), counts[name])
@@ -83,16 +154,13 @@ def _index_positions(text: str) -> dict[Key, tuple[int, int]]:
             if key:
                 path = (*table, *_split_key(key.group(1)))
                 positions.setdefault(path, (number, key.start(1) + 1))
-                rest = line[key.end() :]
-                for inner in re.finditer(r"([A-Za-z0-9_-]+)\s*=", rest):
-                    if "{" in rest[: inner.start()]:
-                        positions.setdefault(
-                            (*path, inner.group(1)), (number, key.end() + inner.start(1) + 1)
-                        )
-                for quote in ('"""', "'''"):
-                    if rest.count(quote) % 2 == 1:
-                        in_string = quote
-        depth = max(0, depth + _bracket_balance(line))
+                begin, inline = key.end(), True
+        scan = _scan(line, begin, inline)
+        if inline:
+            for inner, index in scan.keys:
+                positions.setdefault((*path, *inner), (number, index + 1))
+        in_string = scan.open_string
+        depth = max(0, depth + scan.balance)
     return positions
 
 
@@ -105,11 +173,6 @@ def _resolve(name: tuple[str, ...], counts: dict[tuple[str, ...], int]) -> Key:
         if prefix in counts and k < len(name):
             path.append(counts[prefix])
     return tuple(path)
-
-
-def _bracket_balance(line: str) -> int:
-    code = re.sub(r"""("(?:\\.|[^"\\])*"|'[^']*')""", "", line.split("#", 1)[0])
-    return code.count("[") + code.count("{") - code.count("]") - code.count("}")
 
 
 def _format(key: Key) -> str:
@@ -229,10 +292,12 @@ class Section:
         maximum: float | None = None,
         exclusive_minimum: bool = False,
     ) -> float:
-        """A float (integers accepted) within the given bounds."""
+        """A finite float (integers accepted) within the given bounds."""
         value = self._get(name, default, (int, float), "a number")
         if name not in self.data:
             return value  # type: ignore[no-any-return]
+        if not math.isfinite(value):
+            raise self.error(name, f"expected a finite number, got {value}")
         _check_range(self, name, float(value), minimum, maximum, exclusive=exclusive_minimum)
         return float(value)
 
@@ -266,7 +331,7 @@ class Section:
         return value  # type: ignore[no-any-return]
 
     def vector(self, name: str, length: int, default: Any = REQUIRED) -> tuple[float, ...]:
-        """An array of ``length`` numbers."""
+        """An array of ``length`` finite numbers."""
         value = self._get(name, default, (list,), f"an array of {length} numbers")
         if name not in self.data:
             return value  # type: ignore[no-any-return]
@@ -274,6 +339,8 @@ class Section:
             isinstance(v, int | float) and not isinstance(v, bool) for v in value
         ):
             raise self.error(name, f"expected an array of {length} numbers, got {value!r}")
+        if not all(math.isfinite(v) for v in value):
+            raise self.error(name, f"expected {length} finite numbers, got {value!r}")
         return tuple(float(v) for v in value)
 
     def strings(self, name: str, default: Any = REQUIRED) -> tuple[str, ...]:

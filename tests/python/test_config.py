@@ -98,3 +98,25 @@ def test_two_alternatives_at_once_are_refused():
 def test_an_unreadable_file_names_the_path(tmp_path):
     with pytest.raises(CogbaxterError, match=r"missing\.toml: cannot read"):
         config.load(tmp_path / "missing.toml")
+
+
+def test_non_finite_numbers_are_refused_at_their_key():
+    doc = config.parse("a = nan\nb = [1.0, -inf]\nc = 1.0\n", "n.toml")
+    top = doc.root()
+    with pytest.raises(SourceError, match=r"n.toml:1:1: a: expected a finite number, got nan"):
+        top.number("a", minimum=0.0, maximum=1.0)
+    with pytest.raises(SourceError, match=r"n.toml:2:1: b: expected 2 finite numbers"):
+        top.vector("b", 2)
+    assert top.number("c") == 1.0
+
+
+def test_keys_of_inline_tables_are_found_past_strings_that_look_like_keys():
+    text = 'a = { b = "x = {y = 1}", c = { d = 2 } }\ne = "f = 1, g = 2"\n'
+    doc = config.parse(text, "i.toml")
+    assert doc.position(("a", "b")).column == 7
+    assert doc.position(("a", "c")).column == 26
+    assert doc.position(("a", "c", "d")).column == 32
+    assert doc.position(("e",)).line == 2
+    # Text inside strings is never taken for a key.
+    assert doc.position(("a", "y")) == doc.position(("a",))
+    assert doc.position(("f",)).line == 1 and doc.position(("f",)).column == 1

@@ -23,7 +23,8 @@ Example::
         X_BaseGripper = arm.fk(result.q)
 """
 
-from cogbaxter.kinematics.baxter import ARMS, baxter_chain, baxter_urdf_path
+from cogbaxter.baxter.names import ARMS
+from cogbaxter.kinematics.baxter import baxter_chain, baxter_urdf_path
 from cogbaxter.kinematics.chain import Chain
 from cogbaxter.kinematics.ik import IkOptions, IkResult, IkSolver, IkStatus
 

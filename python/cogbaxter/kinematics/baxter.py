@@ -1,32 +1,15 @@
-"""Baxter's URDF as installed with cogbaxter, and the chains of its arms."""
+"""Baxter's URDF as shipped with cogbaxter, and the chains of its arms."""
 
 from __future__ import annotations
 
 import functools
-from importlib import resources
-from pathlib import Path
 
-from cogbaxter.errors import CogbaxterError
+from cogbaxter.baxter.names import check_arm
+from cogbaxter.data import urdf_path
 from cogbaxter.kinematics.chain import Chain
 
-ARMS: tuple[str, ...] = ("left", "right")
-"""Baxter's arms, the prefix of every link and joint of that arm in the URDF."""
-
-
-def baxter_urdf_path() -> Path:
-    """Path of the Baxter model (``urdf/baxter.urdf`` of the source tree, installed with the
-    package as ``cogbaxter/data/baxter.urdf``).
-
-    Raises:
-        CogbaxterError: if the installation lacks the file.
-    """
-    resource = resources.files("cogbaxter") / "data" / "baxter.urdf"
-    if not resource.is_file():
-        raise CogbaxterError(
-            "cogbaxter/data/baxter.urdf is missing from the installed package; reinstall it "
-            "(scripts/setup in a checkout)"
-        )
-    return Path(str(resource))
+baxter_urdf_path = urdf_path
+"""Path of the Baxter model shipped with cogbaxter (:func:`cogbaxter.data.urdf_path`)."""
 
 
 @functools.cache
@@ -44,6 +27,5 @@ def baxter_chain(arm: str, tip: str = "gripper", base: str = "base") -> Chain:
         ValueError: for an unknown arm.
         CogbaxterError: for a tip that is not a link of that arm below ``base``.
     """
-    if arm not in ARMS:
-        raise ValueError(f"arm: expected one of {ARMS}, got {arm!r}")
+    check_arm(arm)
     return Chain.from_urdf(baxter_urdf_path(), base, f"{arm}_{tip}")

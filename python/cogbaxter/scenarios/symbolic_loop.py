@@ -13,11 +13,11 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
+from cogbaxter.symbolic_world import Human, SymbolicWorld
 from cogbaxter.tr.agent import Agent, ResourceState
 from cogbaxter.tr.naming import blocks_term, fact_to_term, term_to_action
 from cogbaxter.tr.program import Program
 from cogbaxter.tr.terms import format_term
-from cogbaxter.world.symbolic import Human, SymbolicWorld
 
 
 @dataclass(frozen=True)

@@ -14,12 +14,12 @@ import random
 from collections.abc import Sequence
 from pathlib import Path
 
+from cogbaxter.data import program_path
 from cogbaxter.scenarios.symbolic_loop import LoopTask, TowerRun, run_towers, tower_task
+from cogbaxter.symbolic_world import HOME, TABLES, Human, SymbolicWorld, WorldConfig
 from cogbaxter.tr.program import load_file
-from cogbaxter.world.symbolic import HOME, TABLES, Human, SymbolicWorld, WorldConfig
 
-PROGRAMS = Path(__file__).resolve().parent.parent / "tr" / "programs"
-DEFAULT_PROGRAM = PROGRAMS / "two_arm_towers.qlg"
+DEFAULT_PROGRAM = program_path("two_arm_towers")
 
 
 def parse_tower(text: str, index: int) -> LoopTask:

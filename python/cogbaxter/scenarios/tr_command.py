@@ -15,9 +15,9 @@ from collections.abc import Sequence
 from cogbaxter.errors import CogbaxterError, read_source
 from cogbaxter.scenarios.symbolic_loop import LoopTask, TimelineEntry, run_towers
 from cogbaxter.scenarios.towers_symbolic import scattered_layout
+from cogbaxter.symbolic_world import TABLES, Human, SymbolicWorld, WorldConfig
 from cogbaxter.tr.naming import atom_to_name
 from cogbaxter.tr.program import ProgramError, check_text, load_file
-from cogbaxter.world.symbolic import TABLES, Human, SymbolicWorld, WorldConfig
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]

@@ -18,11 +18,10 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from cogbaxter.baxter.names import ARMS
 from cogbaxter.hierarchy import ActiveHierarchy, update
 from cogbaxter.vision import CameraModel, look_at
-from cogbaxter.world.demo import Waypoint, reach_hierarchy
-from cogbaxter.world.scenario import builtin_scenarios, load_scenario
-from cogbaxter.world.simulation import BaxterWorld
+from cogbaxter.world import BaxterWorld, Waypoint, builtin_scenarios, load_scenario, reach_hierarchy
 
 
 def parse_visit(text: str) -> tuple[str, Waypoint]:
@@ -36,8 +35,8 @@ def parse_visit(text: str) -> tuple[str, Waypoint]:
         x, y, z = (float(v) for v in rest.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected ARM:X,Y,Z, got {text!r}") from None
-    if arm not in ("left", "right"):
-        raise argparse.ArgumentTypeError(f"the arm must be left or right, got {arm!r}")
+    if arm not in ARMS:
+        raise argparse.ArgumentTypeError(f"the arm must be one of {', '.join(ARMS)}, got {arm!r}")
     return arm, Waypoint((x, y, z), yaw=math.pi, dwell=0.5)
 
 

@@ -19,8 +19,8 @@ from collections.abc import Mapping
 import numpy as np
 from numpy.typing import NDArray
 
+from cogbaxter.baxter.layout import REACH_BLOCK_EDGE, ArmHome, Table
 from cogbaxter.kinematics import IkSolver, baxter_chain
-from cogbaxter.world.layout import REACH_BLOCK_EDGE, ArmHome, Table
 
 GRASP_HEIGHTS = (REACH_BLOCK_EDGE / 2, 2.5 * REACH_BLOCK_EDGE)
 """Heights above the table top of the fingertips at which the miss is measured: a block on

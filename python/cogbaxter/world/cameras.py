@@ -24,8 +24,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cogbaxter import spatial
+from cogbaxter.baxter.records import CameraFrame
 from cogbaxter.vision import BoxScene, CameraModel, Lighting, Renderer
-from cogbaxter.world.records import CameraFrame
 
 MODES: tuple[tuple[int, int], ...] = ((320, 200), (640, 400), (1280, 800))
 """The camera modes a scenario may choose (windows of Baxter's 1280x800 sensor)."""

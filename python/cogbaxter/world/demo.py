@@ -21,10 +21,10 @@ from typing import Any
 
 import numpy as np
 
+from cogbaxter.baxter.records import ArmReading, CameraFrame, GripperCommand, JointTargets
 from cogbaxter.hierarchy import CognitiveHierarchy, CognitiveNode, Connection, Policy
 from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.world.node import WORLD, arm_settings, world_node
-from cogbaxter.world.records import ArmReading, CameraFrame, GripperCommand, JointTargets
 from cogbaxter.world.simulation import BaxterWorld
 
 ARRIVED = 0.005

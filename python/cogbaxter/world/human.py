@@ -16,7 +16,7 @@ times (a Poisson process per kind of event). What it does:
 ==========  =====================================================================================
 
 Blocks are put down at rest just above their support, never into another body (see
-:mod:`cogbaxter.world.placement`). The human never touches a block a gripper holds or touches,
+:mod:`cogbaxter.baxter.placement`). The human never touches a block a gripper holds or touches,
 nor one with something on it; an event that cannot apply is skipped. Every event, applied or
 skipped, goes into :attr:`Human.log` with its time, kind and what happened.
 """
@@ -31,15 +31,16 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from cogbaxter.spatial import BodyKind, BoxScene, GripperSpec, Scene
-from cogbaxter.world.layout import Table
-from cogbaxter.world.placement import (
+from cogbaxter.baxter.names import TABLES
+from cogbaxter.baxter.placement import (
     DROP_GAP,
     gripper_envelope,
     space_is_free,
     table_spots,
     yaw_pose,
 )
+from cogbaxter.baxter.workspace import Workspace
+from cogbaxter.spatial import BodyKind, BoxScene, GripperSpec, Scene
 
 
 class EventKind(enum.StrEnum):
@@ -106,9 +107,9 @@ class LogEntry:
 
 @dataclass(frozen=True)
 class BlockStyle:
-    """How the blocks of a world are made (the human's new blocks too)."""
+    """How the blocks of a world are made (the human's new blocks too), beyond their edge
+    (:attr:`cogbaxter.baxter.workspace.Workspace.block_edge`, which the robot knows)."""
 
-    edge: float = 0.05
     mass: float = 0.1
     friction: float = 0.6
     color: tuple[int, int, int] = (214, 178, 122)
@@ -133,7 +134,7 @@ class HumanSettings:
     rates: Mapping[EventKind, float] = field(default_factory=dict)
     until: float = math.inf
     seed: int = 0
-    tables: tuple[str, ...] = ("left_table", "right_table", "shared_table")
+    tables: tuple[str, ...] = TABLES
     add_letters: str = "XYZ"
     goals: tuple[tuple[str, str], ...] = ()
     placement_clearance: float = 0.01
@@ -186,7 +187,7 @@ class Human:
 
     Args:
         settings: script, rates, seed, tables, goals.
-        tables: the world's tables by name.
+        workspace: the world's tables and the blocks' edge.
         block: how new blocks are made.
         arms: the arms whose cameras a hand may pass in front of (and whose grippers, open
             fingers included, no block is put into).
@@ -197,7 +198,7 @@ class Human:
     def __init__(
         self,
         settings: HumanSettings,
-        tables: Mapping[str, Table],
+        workspace: Workspace,
         block: BlockStyle,
         arms: Sequence[str],
         *,
@@ -206,7 +207,8 @@ class Human:
     ) -> None:
         self.settings = settings
         self.gripper = gripper
-        self.tables = dict(tables)
+        self.tables = dict(workspace.tables)
+        self.edge = workspace.block_edge
         self.block = block
         self.arms = tuple(arms)
         self.floor = floor
@@ -374,7 +376,7 @@ class Human:
     def _is_free(self, obstacles: _Obstacles, X: NDArray[np.float64], ignore: list[str]) -> bool:
         return space_is_free(
             X,
-            self.block.edge,
+            self.edge,
             obstacles.boxes,
             ignore,
             self.settings.placement_clearance,
@@ -392,7 +394,7 @@ class Human:
         if table not in self.tables:
             raise _SkipError(f"there is no table {table}")
         t = self.tables[table]
-        edge = self.block.edge
+        edge = self.edge
         if position is not None and not t.contains(*position, margin=edge / 2):
             raise _SkipError(f"({position[0]:g}, {position[1]:g}) is not on {table}")
         z = t.top_centre[2] + edge / 2 + DROP_GAP
@@ -434,7 +436,7 @@ class Human:
         x_axis = X_target[:3, (up + 1) % 3]
         yaw = math.atan2(x_axis[1], x_axis[0]) + float(self.random.normal(0, math.radians(2)))
         jitter = self.random.normal(0, 0.0015, size=2)
-        edge = self.block.edge
+        edge = self.edge
         X = yaw_pose(
             float(X_target[0, 3] + jitter[0]),
             float(X_target[1, 3] + jitter[1]),
@@ -559,7 +561,7 @@ class Human:
         choices = [*self.settings.tables, *self._clear_tops(scene, None)]
         X, onto = self._destination(scene, event, None, choices)
         b = self.block
-        scene.add_block(letter, X, size=b.edge, mass=b.mass, friction=b.friction, color=b.color)
+        scene.add_block(letter, X, size=self.edge, mass=b.mass, friction=b.friction, color=b.color)
         return f"added {letter} on {onto}", letter, onto
 
     def _hand(

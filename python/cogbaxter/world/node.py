@@ -28,6 +28,14 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
+from cogbaxter.baxter.names import check_arm
+from cogbaxter.baxter.records import (
+    ActuatorSetting,
+    ArmReading,
+    CameraFrame,
+    GripperCommand,
+    JointTargets,
+)
 from cogbaxter.hierarchy import (
     CognitiveLanguage,
     CognitiveNode,
@@ -37,13 +45,6 @@ from cogbaxter.hierarchy import (
     PolicyFamily,
     SensingFunction,
     TaskParameterFunction,
-)
-from cogbaxter.world.records import (
-    ActuatorSetting,
-    ArmReading,
-    CameraFrame,
-    GripperCommand,
-    JointTargets,
 )
 from cogbaxter.world.simulation import BaxterWorld
 
@@ -137,8 +138,7 @@ def arm_sensing(arm: str) -> SensingFunction:
     Raises:
         ValueError: for an unknown arm.
     """
-    if arm not in ("left", "right"):
-        raise ValueError(f"arm: expected 'left' or 'right', got {arm!r}")
+    check_arm(arm)
 
     def sense(world: BaxterWorld) -> frozenset[ArmReading | CameraFrame]:
         return world.observations(arm)

@@ -1,9 +1,10 @@
 """The simulated Baxter blocks world: physics, arms, cameras and a human, one cycle at a time.
 
 A :class:`BaxterWorld` is built from a :class:`~cogbaxter.world.scenario.WorldScenario`:
-Baxter at the origin of ``base``, a floor, the layout's tables, lettered blocks in their
-stacks, both arms' links (the URDF's primitives) and spring-mounted grippers, two hand
-cameras and the human, in one Bullet scene (:mod:`cogbaxter.spatial`).
+Baxter at the origin of ``base``, a floor, the workspace's tables, both arms' links (the
+URDF's primitives) and spring-mounted grippers (:func:`cogbaxter.baxter.scene.build_scene`),
+lettered blocks in their stacks, two hand cameras and the human, in one Bullet scene
+(:mod:`cogbaxter.spatial`).
 
 Each cycle (1/20 s by default) the world takes actuator settings (:meth:`apply`: joint
 targets and gripper commands; an arm given no targets holds where it is) and advances
@@ -29,29 +30,24 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cogbaxter import vision
-from cogbaxter.spatial import Scene, SceneConfig
-from cogbaxter.world.calibration import calibration_offsets
-from cogbaxter.world.cameras import HandCamera
-from cogbaxter.world.human import Human
-from cogbaxter.world.layout import FLOOR_Z, reachable_tables
-from cogbaxter.world.placement import yaw_pose
-from cogbaxter.world.records import (
+from cogbaxter.baxter.names import ARMS, REACH
+from cogbaxter.baxter.placement import yaw_pose
+from cogbaxter.baxter.records import (
     ActuatorSetting,
     ArmReading,
     CameraFrame,
     GripperCommand,
     JointTargets,
 )
-from cogbaxter.world.robot import WORLD_GRIPPER, SimulatedArm, add_robot_bodies, baxter_geometry
-from cogbaxter.world.scenario import ARMS, WorldScenario, placed_stacks
+from cogbaxter.baxter.robot import WORLD_GRIPPER
+from cogbaxter.baxter.scene import FLOOR, build_scene, snapshot_boxes
+from cogbaxter.spatial import SceneConfig
+from cogbaxter.world.arm import SimulatedArm
+from cogbaxter.world.calibration import calibration_offsets
+from cogbaxter.world.cameras import HandCamera
+from cogbaxter.world.human import Human
+from cogbaxter.world.scenario import WorldScenario, placed_stacks
 from cogbaxter.world.truth import GroundTruth
-
-FLOOR = "floor"
-"""The floor's id in the scene."""
-
-FLOOR_SIZE = (6.0, 6.0, 0.1)
-FLOOR_COLOR = (96, 98, 104)
-_PARKED = yaw_pose(0.0, 0.0, -3.0)  # where arm bodies wait before their first pose
 
 
 @dataclass
@@ -107,35 +103,32 @@ class BaxterWorld:
         self._substep = 1.0 / sc.physics.rate
         self._count = 0  # substeps since the start: the exact clock
         self.timing = WorldTiming()
-        self.scene = Scene(
+        ws = sc.workspace
+        offsets = self._offsets()
+        starts = {
+            arm: np.array(sc.arms.start.get(arm, ws.homes[arm].joints), dtype=np.float64)
+            for arm in self.arms
+        }
+        built = build_scene(
+            ws.tables.values(),
+            {arm: starts[arm] + offsets[arm] for arm in self.arms},
             SceneConfig(
                 substep_rate=sc.physics.rate, solver_iterations=sc.physics.solver_iterations
-            )
+            ),
+            WORLD_GRIPPER,
         )
-        X_Floor = yaw_pose(0.0, 0.0, FLOOR_Z - FLOOR_SIZE[2] / 2)
-        # The first body, so that camera frames can leave it out by slicing (see _capture).
-        self.scene.add_table(FLOOR, X_Floor, size=list(FLOOR_SIZE), color=FLOOR_COLOR)
-        for table in sc.tables.values():
-            self.scene.add_table(table.name, table.X_BaseBox, size=list(table.box_size))
-        geometry = baxter_geometry()
-        add_robot_bodies(self.scene, geometry, _PARKED)
-        offsets = self._offsets()
-        self._arms: dict[str, SimulatedArm] = {}
-        for arm in self.arms:
-            start = np.array(sc.arms.start.get(arm, sc.homes[arm].joints), dtype=np.float64)
-            simulated = SimulatedArm(
-                arm, geometry.arms[arm], start, offsets[arm], sc.arms.speed_ratio
-            )
-            self.scene.add_gripper(arm, simulated.chain.fk(simulated.true), WORLD_GRIPPER)
-            simulated.pose(self.scene, teleport=True)
-            self._arms[arm] = simulated
-        b = sc.blocks
+        self.scene = built.scene
+        self._arms: dict[str, SimulatedArm] = {
+            arm: SimulatedArm(arm, built.arms[arm], starts[arm], offsets[arm], sc.arms.speed_ratio)
+            for arm in self.arms
+        }
+        b, edge = sc.blocks, ws.block_edge
         for stack, x, y, yaw in placed_stacks(sc):
-            top = sc.tables[stack.table].top_centre[2]
+            top = ws.tables[stack.table].top_centre[2]
             for k, letter in enumerate(reversed(stack.blocks)):
-                X = yaw_pose(x, y, top + b.edge / 2 + k * b.edge, yaw)
+                X = yaw_pose(x, y, top + edge / 2 + k * edge, yaw)
                 self.scene.add_block(
-                    letter, X, size=b.edge, mass=b.mass, friction=b.friction, color=b.color
+                    letter, X, size=edge, mass=b.mass, friction=b.friction, color=b.color
                 )
         self.cameras = {
             arm: HandCamera(arm, sc.camera, seed=sc.seed * 2 + k) for k, arm in enumerate(ARMS)
@@ -144,9 +137,7 @@ class BaxterWorld:
         # second), so that the contact queries (what rests on what, the grippers' state)
         # describe the initial scene.
         self.scene.step(2)
-        self.human = Human(
-            sc.human, sc.tables, sc.blocks, self.arms, floor=FLOOR, gripper=WORLD_GRIPPER
-        )
+        self.human = Human(sc.human, ws, sc.blocks, self.arms, floor=FLOOR, gripper=WORLD_GRIPPER)
         self._noise = np.random.default_rng([sc.seed, 5])
         self._effort = {arm: np.zeros(3) for arm in self.arms}
         self._next_capture = 0
@@ -160,13 +151,8 @@ class BaxterWorld:
         sc = self.scenario
         if sc.calibration.offsets is not None:
             return {arm: np.array(sc.calibration.offsets[arm], dtype=np.float64) for arm in ARMS}
-        arms = {
-            arm: (
-                tuple(sc.tables[t.name] for t in reachable_tables(arm)),
-                sc.homes[arm],
-            )
-            for arm in ARMS
-        }
+        ws = sc.workspace
+        arms = {arm: (tuple(ws.tables[name] for name in REACH[arm]), ws.homes[arm]) for arm in ARMS}
         return calibration_offsets(arms, sc.calibration.miss, sc.calibration.seed)
 
     # -- time -------------------------------------------------------------------------------
@@ -277,16 +263,9 @@ class BaxterWorld:
         poses = {arm: simulated.X_BaseCamera() for arm, simulated in self._arms.items()}
         t1 = _time.perf_counter()
         snapshot = self.scene.snapshot()
-        # The renderer reads the snapshot's arrays in place: no copy of the scene. The floor,
-        # the first row, is left out by slicing (still no copy): what the hand cameras see
-        # past the tables is the renderer's background, its "distant floor".
-        boxes = vision.BoxScene(
-            snapshot.pose[1:],
-            snapshot.size[1:],
-            snapshot.color[1:],
-            snapshot.glyphs[1:],
-            snapshot.kind[1:],
-        )
+        # The floor, the first row, is left out: what the hand cameras see past the tables is
+        # the renderer's background, its "distant floor".
+        boxes = snapshot_boxes(snapshot, first_row=1)
         dimming = self.human.dimming(self.time)
         for arm, camera in self.cameras.items():
             camera.capture(self.time, poses[arm], boxes, snapshot, first_row=1, dimming=dimming)
@@ -345,4 +324,4 @@ class BaxterWorld:
         )
 
 
-__all__ = ["FLOOR", "BaxterWorld", "WorldTiming"]
+__all__ = ["BaxterWorld", "WorldTiming"]

@@ -15,8 +15,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from cogbaxter.baxter.scene import snapshot_boxes
 from cogbaxter.spatial import CameraIntrinsics, GripperReading, Scene, Visibility
-from cogbaxter.vision import BoxScene, CameraModel, Lighting, Renderer
+from cogbaxter.vision import CameraModel, Lighting, Renderer
 
 if TYPE_CHECKING:
     from cogbaxter.world.cameras import Capture
@@ -140,10 +141,7 @@ class GroundTruth:
         color: bool = True,
     ) -> NDArray[np.uint8]:
         """The scene as it is now, rendered from any camera pose (third-person views)."""
-        snapshot = self._world.scene.snapshot()
-        boxes = BoxScene(
-            snapshot.pose, snapshot.size, snapshot.color, snapshot.glyphs, snapshot.kind
-        )
+        boxes = snapshot_boxes(self._world.scene.snapshot())
         return Renderer(camera, color=color).render(X_BaseCamera, boxes, lighting)
 
     # -- the human ------------------------------------------------------------------------------

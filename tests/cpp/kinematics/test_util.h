@@ -11,7 +11,9 @@
 
 namespace cogbaxter::kinematics::testing {
 
-inline std::string baxter_urdf() { return std::string(COGBAXTER_SOURCE_DIR) + "/urdf/baxter.urdf"; }
+inline std::string baxter_urdf() {
+  return std::string(COGBAXTER_SOURCE_DIR) + "/python/cogbaxter/data/baxter.urdf";
+}
 
 inline Eigen::VectorXd random_within_limits(const Chain& chain, std::mt19937_64& rng) {
   Eigen::VectorXd q(chain.num_joints());

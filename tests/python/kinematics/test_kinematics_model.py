@@ -34,8 +34,9 @@ def test_urdf_is_installed_with_the_package_and_matches_the_source_tree():
     assert path.name == "baxter.urdf"
     assert path.parent.name == "data"
     assert path.parent.parent.name == "cogbaxter"
-    source = ROOT / "urdf" / "baxter.urdf"
-    # A stale copy (urdf/ edited without reinstalling) would make Python and C++ disagree.
+    source = ROOT / "python" / "cogbaxter" / "data" / "baxter.urdf"
+    # The C++ tests read the source tree's file: a stale installed copy would make Python and
+    # C++ disagree.
     assert path.read_bytes() == source.read_bytes(), "rerun scripts/setup to reinstall it"
 
 

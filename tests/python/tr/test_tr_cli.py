@@ -1,14 +1,11 @@
 """``cogbaxter tr check``, ``cogbaxter tr run`` and ``cogbaxter run towers-symbolic``."""
 
-from pathlib import Path
-
 from cogbaxter.cli import main
-
-PROGRAMS = Path(__file__).resolve().parents[3] / "python" / "cogbaxter" / "tr" / "programs"
+from cogbaxter.data import program_path
 
 
 def test_check_prints_ok_and_a_summary(capsys):
-    assert main(["tr", "check", str(PROGRAMS / "two_arm_towers.qlg")]) == 0
+    assert main(["tr", "check", str(program_path("two_arm_towers"))]) == 0
     out = capsys.readouterr().out
     assert ": ok" in out
     assert "procedures (3): makeTower/3 (tel_start), move_to_table/4 (tel_atomic)" in out
@@ -41,7 +38,7 @@ def test_run_drives_the_symbolic_world(capsys):
         [
             "tr",
             "run",
-            str(PROGRAMS / "nilsson_tower.qlg"),
+            str(program_path("nilsson_tower")),
             "--world",
             "symbolic",
             "--task",

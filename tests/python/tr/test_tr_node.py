@@ -1,9 +1,8 @@
 """The TR node in a cognitive hierarchy: world (N0) -> TR node -> a node that asks for towers."""
 
-from pathlib import Path
-
 import pytest
 
+from cogbaxter.data import program_path
 from cogbaxter.hierarchy import (
     ActiveHierarchy,
     CognitiveHierarchy,
@@ -16,11 +15,11 @@ from cogbaxter.hierarchy import (
     run,
     update,
 )
+from cogbaxter.symbolic_world import SymbolicWorld
 from cogbaxter.tr import load_file
 from cogbaxter.tr.node import RunningTasks, TaskRequest, TRBelief, robotic_actions, tr_node
-from cogbaxter.world.symbolic import SymbolicWorld
 
-PROGRAM = Path(__file__).resolve().parents[3] / "python/cogbaxter/tr/programs/two_arm_towers.qlg"
+PROGRAM = program_path("two_arm_towers")
 BLOCKS = ("A", "B", "C")
 TABLES = {"left": ("left_table", "shared_table"), "right": ("right_table", "shared_table")}
 DT = 0.25

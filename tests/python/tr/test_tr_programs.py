@@ -8,16 +8,15 @@ running ahead of a task queued before it for an overlapping resource.
 """
 
 import random
-from pathlib import Path
 
 import pytest
 
+from cogbaxter.data import program_path
 from cogbaxter.scenarios.symbolic_loop import run_towers, tower_task
+from cogbaxter.symbolic_world import HOME, TABLES, Human, SymbolicWorld, WorldConfig
 from cogbaxter.tr import Agent, load_file
 from cogbaxter.tr.naming import fact_to_term, term_to_action
-from cogbaxter.world.symbolic import HOME, TABLES, Human, SymbolicWorld, WorldConfig
 
-PROGRAMS = Path(__file__).resolve().parents[3] / "python" / "cogbaxter" / "tr" / "programs"
 INTERFERE_UNTIL = 20.0
 SECONDS_PER_BLOCK = 8.0
 
@@ -25,7 +24,7 @@ SECONDS_PER_BLOCK = 8.0
 @pytest.fixture(scope="module")
 def programs():
     return {
-        name: load_file(PROGRAMS / f"{name}.qlg")
+        name: load_file(program_path(name))
         for name in ("nilsson_tower", "one_arm_towers", "two_arm_towers")
     }
 

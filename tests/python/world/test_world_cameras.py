@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 from world_helpers import EDGE, drive, hold, ik_top_down, make_world
 
+from cogbaxter.baxter import layout
+from cogbaxter.baxter.records import CameraFrame
 from cogbaxter.spatial import ViewStatus
 from cogbaxter.vision import Renderer
-from cogbaxter.world import layout
 from cogbaxter.world.cameras import CameraSettings
 from cogbaxter.world.human import EventKind, HumanEvent, HumanSettings
-from cogbaxter.world.records import CameraFrame
 from cogbaxter.world.scenario import CalibrationSettings, Stack
 
 PAPER_STACKS = (

@@ -5,11 +5,11 @@ import numpy as np
 import pytest
 from world_helpers import CHEAP_CAMERA, EDGE, TABLE_TOP, drive, hold, ik_top_down, make_world
 
+from cogbaxter.baxter.placement import box_overlaps
+from cogbaxter.baxter.records import GripperCommand, JointTargets
 from cogbaxter.spatial import BodyKind, ViewStatus
 from cogbaxter.world.cameras import CameraSettings
 from cogbaxter.world.human import EventKind, HumanEvent, HumanSettings
-from cogbaxter.world.placement import box_overlaps
-from cogbaxter.world.records import GripperCommand, JointTargets
 from cogbaxter.world.scenario import Stack
 
 STACKS = (

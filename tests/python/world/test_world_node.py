@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from world_helpers import CHEAP_CAMERA, make_world
 
+from cogbaxter.baxter.records import ArmReading, CameraFrame, GripperCommand, JointTargets
 from cogbaxter.hierarchy import (
     ActiveHierarchy,
     CognitiveHierarchy,
@@ -24,7 +25,6 @@ from cogbaxter.spatial import GripperState
 from cogbaxter.world.cameras import CameraSettings
 from cogbaxter.world.demo import Waypoint, reach_hierarchy
 from cogbaxter.world.node import APPLY, WORLD, arm_sensing, arm_settings, world_node
-from cogbaxter.world.records import ArmReading, CameraFrame, GripperCommand, JointTargets
 from cogbaxter.world.scenario import CalibrationSettings, Stack
 
 CAMERA = CameraSettings(mode=(320, 200), rate=20.0, noise=1.0)
@@ -54,29 +54,46 @@ def one_node_hierarchy(world, policy):
     )
 
 
-def test_the_sensing_function_returns_that_arms_reading_and_frame_only():
-    world = make_world(Stack("left_table", "A", position=(0.40, 0.70)), camera=CAMERA)
-    world.step()
+def sensed_left(world):
+    """The left arm's reading and frame, through the sensing function of its edge."""
     observations = arm_sensing("left")(world)
     readings = [o for o in observations if isinstance(o, ArmReading)]
     frames = [o for o in observations if isinstance(o, CameraFrame)]
     assert len(readings) == 1 and len(frames) == 1 and len(observations) == 2
-    (reading,), (frame,) = readings, frames
+    return readings[0], frames[0]
+
+
+def test_the_sensing_function_returns_that_arms_reading_and_frame_only():
+    world = make_world(Stack("left_table", "A", position=(0.40, 0.70)), camera=CAMERA)
+    world.step()
+    reading, frame = sensed_left(world)
     assert reading.arm == "left" and frame.arm == "left"
     assert reading.time == pytest.approx(world.time) and frame.capture_time <= world.time
     assert len(reading.joints) == 7 and len(reading.effort) == 3
     assert reading.gripper is GripperState.OPEN
-    # Records are values: hashable, frozen; frames compare by identity and are read-only.
+
+
+def test_readings_are_hashable_frozen_values():
+    world = make_world(camera=CAMERA)
+    world.step()
+    reading, _ = sensed_left(world)
     assert hash(reading) == hash(dataclasses.replace(reading))
     assert reading == dataclasses.replace(reading)
     with pytest.raises(dataclasses.FrozenInstanceError):
         reading.time = 0.0
+
+
+def test_frames_compare_by_identity_and_are_read_only():
+    world = make_world(camera=CAMERA)
+    world.step()
+    _, frame = sensed_left(world)
     assert frame != CameraFrame(
         frame.arm, frame.sequence, frame.capture_time, frame.image, frame.camera
     )
     assert not frame.image.flags.writeable
-    # What crosses the edge is what the robot senses, never ground truth: the fields are
-    # exactly these, and the joints are the encoders' (true angles minus the calibration).
+
+
+def test_what_crosses_the_edge_is_what_the_robot_senses_never_ground_truth():
     assert {f.name for f in dataclasses.fields(ArmReading)} == {
         "arm",
         "time",
@@ -91,6 +108,9 @@ def test_the_sensing_function_returns_that_arms_reading_and_frame_only():
         "image",
         "camera",
     }
+
+
+def test_sensing_an_unknown_arm_is_an_error():
     with pytest.raises(ValueError, match="arm"):
         arm_sensing("middle")
 
@@ -99,15 +119,23 @@ def test_joint_readings_are_the_encoders_plus_noise_not_the_true_angles():
     world = make_world(
         camera=CHEAP_CAMERA, calibration=CalibrationSettings(miss=(0.01, 0.02), seed=3)
     )
-    errors, offsets = [], world.truth.offsets("right")
+    chain = baxter_chain("right")
+    errors, misses = [], []
     for _ in range(40):
         world.step()
         q = world.reading("right").q
         errors.append(q - world.truth.encoder_joints("right"))
-        np.testing.assert_allclose(q, world.truth.joints("right") - offsets, atol=0.003)
+        # Against the physics, not the arm's bookkeeping: the scene's spring-mounted gripper
+        # is where the fingertips truly are, and dead reckoning from the readings misses it
+        # by the calibration error, far more than by the reading noise.
+        misses.append(
+            np.linalg.norm(chain.fk(q)[:3, 3] - world.truth.X_BaseGripper("right")[:3, 3])
+        )
     errors = np.array(errors)
-    assert np.std(errors) == pytest.approx(world.scenario.arms.joint_noise, rel=0.2)
-    assert np.max(np.abs(offsets)) > 5 * world.scenario.arms.joint_noise
+    noise = world.scenario.arms.joint_noise
+    assert np.std(errors) == pytest.approx(noise, rel=0.2)
+    assert np.max(np.abs(np.mean(errors, axis=0))) < noise  # unbiased
+    assert min(misses) > 0.005
 
 
 def test_world_node_language_and_policy_family():
@@ -202,5 +230,7 @@ def test_a_reach_node_drives_an_arm_by_dead_reckoning_and_sees_its_frames():
     assert world.truth.visibility_of(p[None], "left").status[0] == 0
     # The right arm was given nothing: it held still at home.
     np.testing.assert_allclose(
-        world.truth.encoder_joints("right"), world.scenario.homes["right"].joints, atol=1e-12
+        world.truth.encoder_joints("right"),
+        world.scenario.workspace.homes["right"].joints,
+        atol=1e-12,
     )

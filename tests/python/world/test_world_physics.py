@@ -8,11 +8,10 @@ import numpy as np
 import pytest
 from world_helpers import EDGE, TABLE_TOP, drive, hold, ik_top_down, make_world
 
-from cogbaxter.kinematics import baxter_chain
+from cogbaxter.baxter import layout
+from cogbaxter.baxter.records import GripperCommand, JointTargets
+from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.spatial import GripperState
-from cogbaxter.world import layout
-from cogbaxter.world.calibration import dead_reckoning_miss, grasp_configurations
-from cogbaxter.world.records import GripperCommand, JointTargets
 from cogbaxter.world.scenario import ArmSettings, CalibrationSettings, Stack
 
 GRASP_Z = TABLE_TOP + 0.012  # fingertips 12 mm above the table: a block's lower half
@@ -181,12 +180,29 @@ def test_dead_reckoning_misses_the_table_positions_by_1_to_2_cm(seed):
             true = world.truth.X_BaseGripper(arm)[:3, 3]
             misses.append(np.linalg.norm(true[:2] - np.array(asked[arm][:2])))
     assert min(misses) >= 0.0095 and max(misses) <= 0.0205, misses
-    # The calibration model's prediction over the whole table grid agrees.
+    # Over the whole grid of block positions (a block on the table, the top of a three-block
+    # stack), computed here from the true offsets without the calibration module: the arm's
+    # model solves for the asked position, the true tip is forward kinematics of the true
+    # angles, and it misses the asked position by 1 to 2 cm everywhere (the model's IK may
+    # settle on another of the grasp's solutions than the calibration draw saw: the same slack
+    # as in the physics).
     for arm in world.arms:
-        home = world.scenario.homes[arm]
-        q = grasp_configurations(arm, layout.reachable_tables(arm), home)
-        predicted = dead_reckoning_miss(arm, q, world.truth.offsets(arm))
-        assert predicted.min() >= 0.01 and predicted.max() <= 0.02
+        chain, home = baxter_chain(arm), world.scenario.workspace.homes[arm]
+        solver = IkSolver(chain)
+        offsets = world.truth.offsets(arm)
+        grid_misses = []
+        for table in layout.reachable_tables(arm):
+            for x, y in table.grid(0.05, EDGE / 2):
+                for height in (EDGE / 2, 2.5 * EDGE):
+                    asked = [x, y, table.top_centre[2] + height]
+                    result = solver.solve_top_down(
+                        asked, yaw=home.yaw, seed=np.array(home.joints), yaw_symmetry=4
+                    )
+                    if result.ok:
+                        true = chain.fk(result.q + offsets)[:2, 3]
+                        grid_misses.append(np.linalg.norm(true - asked[:2]))
+        assert len(grid_misses) > 100
+        assert min(grid_misses) >= 0.0095 and max(grid_misses) <= 0.0205, (arm, grid_misses)
 
 
 def test_perfect_calibration_puts_the_fingertips_where_the_model_says():

@@ -5,7 +5,7 @@ import io
 import re
 from pathlib import Path
 
-from cogbaxter.world.scenario import parse_scenario
+from cogbaxter.world.scenario_file import parse_scenario
 from cogbaxter.world.simulation import BaxterWorld
 
 README = Path(__file__).resolve().parents[3] / "README.md"

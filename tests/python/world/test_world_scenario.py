@@ -11,15 +11,8 @@ import pytest
 from cogbaxter.cli import main
 from cogbaxter.errors import CogbaxterError, SourceError
 from cogbaxter.world.human import EventKind
-from cogbaxter.world.scenario import (
-    Stack,
-    StackError,
-    WorldScenario,
-    builtin_scenarios,
-    load_scenario,
-    parse_scenario,
-    placed_stacks,
-)
+from cogbaxter.world.scenario import Stack, StackError, WorldScenario, placed_stacks
+from cogbaxter.world.scenario_file import builtin_scenarios, load_scenario, parse_scenario
 from cogbaxter.world.simulation import BaxterWorld
 
 
@@ -92,14 +85,14 @@ dim = 0.1
     assert s.name == "mine" and s.seed == 7 and s.source == str(path)
     assert (s.physics.rate, s.physics.cycle_rate) == (480.0, 30.0)
     assert s.blocks.mass == 0.2
-    assert s.tables["shared_table"].top_centre[:2] == (0.60, 0.0)
+    assert s.workspace.tables["shared_table"].top_centre[:2] == (0.60, 0.0)
     assert s.arms.speed_ratio == 0.5 and s.arms.joint_noise == 0.0
     assert s.calibration.offsets["right"][6] == -0.01
     assert s.camera.mode == (320, 200) and s.camera.color
     (stack,) = s.stacks
     assert stack.blocks == "QR" and stack.position is None
     ((_, x, y, _),) = placed_stacks(s)
-    assert s.tables["shared_table"].contains(x, y, margin=0.025)
+    assert s.workspace.tables["shared_table"].contains(x, y, margin=0.025)
     (event,) = s.human.script
     assert (event.kind, event.arm, event.duration) == (EventKind.HAND, "left", 0.5)
     assert s.human.rates == {EventKind.DIM: 0.1}
@@ -240,12 +233,14 @@ def test_a_bad_scenario_fails_at_its_file_line_and_column(text, line, column, me
 
 def test_a_layout_override_moves_the_home_with_the_table():
     s = parse_scenario("[layout.left_table]\ncentre = [0.42, 0.70]\n", "moved.toml")
-    home = s.homes["left"]
+    home = s.workspace.homes["left"]
     assert home.p_BaseGripper[:2] == (0.42, 0.70)
     world = BaxterWorld(s)
     p = world.simulated_arm("left").X_BaseGripper()[:3, 3]
     np.testing.assert_allclose(p, home.p_BaseGripper, atol=1e-6)
-    assert s.homes["right"].joints == load_scenario("quiet").homes["right"].joints
+    assert (
+        s.workspace.homes["right"].joints == load_scenario("quiet").workspace.homes["right"].joints
+    )
 
 
 def test_an_unknown_scenario_name_is_a_clear_error():
@@ -313,3 +308,49 @@ def test_scenario_times_are_checked():
 def test_a_scenario_built_in_code_is_checked_too(stack, message):
     with pytest.raises(StackError, match=message):
         BaxterWorld(WorldScenario(stacks=(stack,)))
+
+
+NON_FINITE = [
+    # Each passed every range check (nan compares false with both bounds); the world then
+    # failed with no position, or ran with no camera frames and nan effort.
+    ("[physics]\nrate = nan\n", 2, "physics.rate"),
+    ("[camera]\nnoise = nan\n", 2, "camera.noise"),
+    ("[camera]\nrate = inf\n", 2, "camera.rate"),
+    ("[arms]\neffort_noise = nan\n", 2, "arms.effort_noise"),
+    ("[arms]\nspeed_ratio = -nan\n", 2, "arms.speed_ratio"),
+    ("[blocks]\nedge = nan\n", 2, "blocks.edge"),
+    ("[human]\nuntil = inf\n", 2, "human.until"),
+    ("[human.rates]\nput = nan\n", 2, "human.rates.put"),
+    ('[[stacks]]\ntable = "left_table"\nblocks = "A"\nyaw = nan\n', 4, "stacks[0].yaw"),
+    (
+        '[[stacks]]\ntable = "left_table"\nblocks = "A"\nposition = [nan, 0.7]\n',
+        4,
+        "stacks[0].position",
+    ),
+    ("[calibration]\nmiss = [0.01, nan]\n", 2, "calibration.miss"),
+    ("[calibration]\nleft = [0, 0, 0, inf, 0, 0, 0]\n", 2, "calibration.left"),
+    ("[arms]\nleft = [0, 0, 0, nan, 0, 0, 0]\n", 2, "arms.left"),
+    ("[layout.shared_table]\ntop = nan\n", 2, "layout.shared_table.top"),
+    ('[[human.events]]\ntime = nan\nkind = "take"\n', 2, "human.events[0].time"),
+    ("[blocks]\ncolor = [nan, 0, 0]\n", 2, "blocks.color"),
+]
+
+
+@pytest.mark.parametrize(("text", "line", "key"), NON_FINITE)
+def test_nan_and_infinity_are_refused_at_their_key(text, line, key):
+    with pytest.raises(SourceError) as raised:
+        parse_scenario(text, "odd.toml")
+    error = raised.value
+    assert str(error).startswith(f"odd.toml:{line}:1: {key}: "), str(error)
+    assert "finite" in error.message, error.message
+
+
+def test_a_long_value_is_read_and_keys_after_it_keep_their_positions():
+    # Scanning a value was quadratic in its length: 40 kB took 27 s. A megabyte-long string
+    # (a hundred minutes at that rate) and a long array of strings now read in linear time.
+    long = "a" * 1_000_000
+    text = f'description = "{long}"\ntags = ["{long}"]\n[camera]\nmode = 7\n'
+    with pytest.raises(SourceError) as raised:
+        parse_scenario(text, "long.toml")
+    assert str(raised.value).startswith("long.toml:4:1: camera.mode: expected a string")
+    assert parse_scenario(f'description = "{long}"\n', "long.toml").description == long

@@ -7,10 +7,10 @@ from dataclasses import replace
 
 import numpy as np
 
+from cogbaxter.baxter.records import GripperCommand, JointTargets
 from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.world.cameras import CameraSettings
 from cogbaxter.world.human import HumanSettings
-from cogbaxter.world.records import GripperCommand, JointTargets
 from cogbaxter.world.scenario import CalibrationSettings, Stack, WorldScenario
 from cogbaxter.world.simulation import BaxterWorld
 

@@ -8,7 +8,7 @@ the floor, as in the Baxter simulator). They are placed so that, with top-down g
 - each arm reaches every block position on its own table and on the shared table,
 - and no block position on the other arm's table,
 
-which ``tests/python/world/test_world_layout.py`` proves with the IK solver over a grid of each
+which ``tests/python/baxter/test_layout.py`` proves with the IK solver over a grid of each
 table's surface. A block position is a block centre at least half a block edge inside the
 table's edges; the heights are those of the centres of a stack's blocks. Top-down reach is
 what limits Baxter here: pointing straight down, the fingertips reach about 0.8 m forward.
@@ -23,6 +23,8 @@ from types import MappingProxyType
 import numpy as np
 from numpy.typing import NDArray
 
+from cogbaxter.baxter.names import OWN_TABLE, REACH, check_arm
+from cogbaxter.baxter.names import TABLES as TABLE_NAMES
 from cogbaxter.kinematics import IkSolver
 
 FLOOR_Z = -0.93
@@ -127,24 +129,21 @@ class ArmHome:
         return IkSolver.top_down_pose(self.p_BaseGripper, self.yaw)
 
 
-LEFT_TABLE = Table("left_table", top_centre=(0.40, 0.725, TABLE_TOP_Z), size=(0.30, 0.35))
+_LEFT, _RIGHT, _SHARED = TABLE_NAMES
+
+LEFT_TABLE = Table(_LEFT, top_centre=(0.40, 0.725, TABLE_TOP_Z), size=(0.30, 0.35))
 """Beside Baxter's left shoulder: only the left arm reaches it."""
 
-RIGHT_TABLE = Table("right_table", top_centre=(0.40, -0.725, TABLE_TOP_Z), size=(0.30, 0.35))
+RIGHT_TABLE = Table(_RIGHT, top_centre=(0.40, -0.725, TABLE_TOP_Z), size=(0.30, 0.35))
 """The mirror image of the left table: only the right arm reaches it."""
 
-SHARED_TABLE = Table("shared_table", top_centre=(0.58, 0.0, TABLE_TOP_Z), size=(0.30, 0.40))
+SHARED_TABLE = Table(_SHARED, top_centre=(0.58, 0.0, TABLE_TOP_Z), size=(0.30, 0.40))
 """In front of Baxter, between the arms: both arms reach it."""
 
 TABLES: MappingProxyType[str, Table] = MappingProxyType(
     {t.name: t for t in (LEFT_TABLE, RIGHT_TABLE, SHARED_TABLE)}
 )
 """The three tables by name."""
-
-OWN_TABLE: MappingProxyType[str, str] = MappingProxyType(
-    {"left": LEFT_TABLE.name, "right": RIGHT_TABLE.name}
-)
-"""Each arm's own table; both arms also reach the shared table."""
 
 HOME_HEIGHT = 0.30
 """Height of the fingertips above the table top at home, metres."""
@@ -153,7 +152,7 @@ HOMES: MappingProxyType[str, ArmHome] = MappingProxyType(
     {
         "left": ArmHome(
             arm="left",
-            table=LEFT_TABLE.name,
+            table=OWN_TABLE["left"],
             p_BaseGripper=(0.40, 0.725, TABLE_TOP_Z + HOME_HEIGHT),
             yaw=math.pi,
             joints=(
@@ -168,7 +167,7 @@ HOMES: MappingProxyType[str, ArmHome] = MappingProxyType(
         ),
         "right": ArmHome(
             arm="right",
-            table=RIGHT_TABLE.name,
+            table=OWN_TABLE["right"],
             p_BaseGripper=(0.40, -0.725, TABLE_TOP_Z + HOME_HEIGHT),
             yaw=math.pi,
             joints=(
@@ -194,6 +193,5 @@ def reachable_tables(arm: str) -> tuple[Table, Table]:
     Raises:
         ValueError: for an unknown arm.
     """
-    if arm not in OWN_TABLE:
-        raise ValueError(f"arm: expected one of {tuple(OWN_TABLE)}, got {arm!r}")
-    return TABLES[OWN_TABLE[arm]], SHARED_TABLE
+    own, shared = REACH[check_arm(arm)]
+    return TABLES[own], TABLES[shared]

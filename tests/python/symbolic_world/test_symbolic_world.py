@@ -2,7 +2,7 @@
 
 import pytest
 
-from cogbaxter.world.symbolic import Event, Human, PerceptNames, SymbolicWorld, WorldConfig
+from cogbaxter.symbolic_world import Event, Human, PerceptNames, SymbolicWorld, WorldConfig
 
 
 def make_world(**config):

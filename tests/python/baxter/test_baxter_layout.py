@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from cogbaxter import kinematics
+from cogbaxter.baxter import layout
 from cogbaxter.kinematics import IkOptions, IkSolver, IkStatus
-from cogbaxter.world import layout
 
 EDGE = layout.REACH_BLOCK_EDGE
 HEIGHTS = [layout.TABLE_TOP_Z + EDGE / 2 + k * EDGE for k in range(layout.REACH_STACK_HEIGHT)]

@@ -15,8 +15,8 @@ from collections.abc import Iterable
 import numpy as np
 from numpy.typing import NDArray
 
+from cogbaxter.baxter.layout import Table
 from cogbaxter.spatial import BoxScene, GripperSpec
-from cogbaxter.world.layout import Table
 
 DROP_GAP = 0.001
 """Height (m) above its support at which a placed block is let go: it settles at once."""

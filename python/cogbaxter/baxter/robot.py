@@ -1,17 +1,11 @@
-"""Baxter's body in the physics scene, and the simulated arms.
+"""Baxter's body as scene bodies, and the gripper's specification.
 
-The robot's geometry comes from its URDF (``cogbaxter.kinematics.baxter_urdf_path()``): every
+The robot's geometry comes from its URDF (:func:`cogbaxter.data.urdf_path`): every
 ``<visual>`` box or cylinder becomes a kinematic robot body of the scene, in its material's
-colour. The arm links ride on their links (posed from the *true* joint angles every cycle);
-torso, pedestal and head stand still. The gripper base, the fingers and the camera housing are left
+colour. The arm links ride on their links (posed from the joint angles every cycle); torso,
+pedestal and head stand still. The gripper base, the fingers and the camera housing are left
 out: the scene's spring-mounted gripper (:data:`WORLD_GRIPPER`) models the gripper base (its
 palm) and the fingers, and the camera sits inside its housing.
-
-A :class:`SimulatedArm` is one arm's joint servo with its calibration error. It keeps the
-encoder angles (what the robot's own model believes, and what it reports), moves them
-towards the joint targets in a straight line in joint space at the URDF's velocity limits
-(scaled by a speed ratio, every joint arriving together), and poses the arm's bodies at the
-true angles, encoder + offset.
 """
 
 from __future__ import annotations
@@ -24,9 +18,11 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from cogbaxter.baxter.names import ARMS
+from cogbaxter.data import urdf_path
 from cogbaxter.errors import CogbaxterError
-from cogbaxter.kinematics import Chain, baxter_chain, baxter_urdf_path
-from cogbaxter.spatial import ArmBodies, GripperSpec, LinkBody, Scene, Shape
+from cogbaxter.kinematics import baxter_chain
+from cogbaxter.spatial import GripperSpec, Scene, Shape
 
 # The scene's gripper (palm and fingers, see WORLD_GRIPPER) stands for the gripper base and
 # fingers; the camera sits inside its housing.
@@ -108,7 +104,7 @@ def urdf_bodies(path: Path | None = None) -> list[BodyGeometry]:
     Raises:
         CogbaxterError: if the file cannot be read or parsed.
     """
-    path = path if path is not None else baxter_urdf_path()
+    path = path if path is not None else urdf_path()
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as exc:
@@ -151,7 +147,7 @@ def urdf_bodies(path: Path | None = None) -> list[BodyGeometry]:
 def static_link_poses(path: Path | None = None) -> dict[str, NDArray[np.float64]]:
     """X_BaseLink of every link reached from ``base`` through joints at zero (no arm links
     past the arm mounts, whose poses depend on the joint angles)."""
-    path = path if path is not None else baxter_urdf_path()
+    path = path if path is not None else urdf_path()
     root = ET.parse(path).getroot()
     children: dict[str, list[tuple[str, NDArray[np.float64], str]]] = {}
     for joint in root.iter("joint"):
@@ -192,7 +188,7 @@ def baxter_geometry() -> RobotGeometry:
     fixed = static_link_poses()
     arms: dict[str, list[BodyGeometry]] = {}
     static: list[tuple[BodyGeometry, NDArray[np.float64]]] = []
-    chain_links = {arm: set(baxter_chain(arm).link_names) for arm in ("left", "right")}
+    chain_links = {arm: set(baxter_chain(arm).link_names) for arm in ARMS}
     shared = chain_links["left"] & chain_links["right"]  # the torso: it does not move
     for body in bodies:
         if body.link in shared:
@@ -208,7 +204,7 @@ def baxter_geometry() -> RobotGeometry:
 
 def add_robot_bodies(scene: Scene, geometry: RobotGeometry, parked: NDArray[np.float64]) -> None:
     """Adds every robot body to ``scene``: the static ones in place, the arms' at ``parked``
-    (the first :meth:`SimulatedArm.pose` with ``teleport`` puts them where they belong)."""
+    (posing the arms with ``teleport`` then puts them where they belong)."""
     for body, X_BaseBody in geometry.static:
         scene.add_robot_body(
             body.id, X_BaseBody, size=list(body.size), shape=body.shape, color=body.color
@@ -220,96 +216,10 @@ def add_robot_bodies(scene: Scene, geometry: RobotGeometry, parked: NDArray[np.f
             )
 
 
-class SimulatedArm:
-    """One arm: encoder angles, joint targets, velocity-limited motion and calibration error.
-
-    Args:
-        arm: ``left`` or ``right``.
-        bodies: the robot bodies riding on this arm's chain (see :func:`baxter_geometry`).
-        start: initial encoder angles (rad).
-        offsets: calibration error: true angle = encoder angle + offset (rad, per joint).
-        speed_ratio: fraction of the URDF's velocity limits the servo uses, (0, 1].
-
-    Raises:
-        ValueError: for a start outside the joint limits, or a bad speed ratio or offsets.
-    """
-
-    def __init__(
-        self,
-        arm: str,
-        bodies: list[BodyGeometry],
-        start: NDArray[np.float64],
-        offsets: NDArray[np.float64],
-        speed_ratio: float = 1.0,
-    ) -> None:
-        self.arm = arm
-        self.chain: Chain = baxter_chain(arm)
-        self.camera_chain: Chain = baxter_chain(arm, "hand_camera")
-        self.lower = self.chain.lower.copy()
-        self.upper = self.chain.upper.copy()
-        if not 0 < speed_ratio <= 1:
-            raise ValueError(f"speed_ratio: must be in (0, 1], got {speed_ratio}")
-        self.velocity = self.chain.velocity_limits * speed_ratio
-        self.encoder = np.array(start, dtype=np.float64).reshape(7)
-        if np.any(self.encoder < self.lower) or np.any(self.encoder > self.upper):
-            raise ValueError(f"{arm} arm: start {self.encoder} is outside the joint limits")
-        self.offsets = np.array(offsets, dtype=np.float64).reshape(7)
-        if not np.all(np.isfinite(self.offsets)):
-            raise ValueError(f"{arm} arm: calibration offsets must be finite")
-        self.target = self.encoder.copy()
-        self.true = self.encoder + self.offsets
-        self._delta = np.zeros(7)
-        self.bodies = ArmBodies(
-            self.chain, [LinkBody(b.id, b.link, b.X_LinkBody) for b in bodies], gripper=arm
-        )
-        self.gripper_closed = False
-
-    def set_target(self, q: tuple[float, ...] | NDArray[np.float64]) -> None:
-        """Moves towards ``q`` from now on (clamped to the joint limits)."""
-        np.clip(q, self.lower, self.upper, out=self.target)
-
-    def hold(self) -> None:
-        """Stops where the arm is: the target becomes the current encoder angles."""
-        self.target[:] = self.encoder
-
-    def advance(self, dt: float) -> None:
-        """Moves the encoder angles ``dt`` seconds towards the target: a straight line in
-        joint space, as fast as the slowest joint allows (every joint arrives together)."""
-        delta = np.subtract(self.target, self.encoder, out=self._delta)
-        # The fraction of the remaining way each joint can cover in dt at its limit.
-        need = float(np.max(np.abs(delta) / self.velocity))
-        if need <= dt:
-            self.encoder[:] = self.target
-        else:
-            delta *= dt / need
-            self.encoder += delta
-        np.add(self.encoder, self.offsets, out=self.true)
-
-    @property
-    def moving(self) -> bool:
-        """Whether the encoders have not reached the target yet."""
-        return not np.array_equal(self.encoder, self.target)
-
-    def pose(self, scene: Scene, teleport: bool = False) -> None:
-        """Sets the arm's bodies and gripper at the true angles, reached at the end of the
-        scene's next step (or at once with ``teleport``)."""
-        self.bodies.pose(scene, self.true, teleport=teleport)
-
-    def X_BaseCamera(self) -> NDArray[np.float64]:
-        """The hand camera's true pose (FK of the true angles to ``<arm>_hand_camera``)."""
-        return self.camera_chain.fk(self.true)
-
-    def X_BaseGripper(self) -> NDArray[np.float64]:
-        """Where the arm's model puts the fingertips: FK of the encoder angles. It misses the
-        true tip by the calibration error."""
-        return self.chain.fk(self.encoder)
-
-
 __all__ = [
     "WORLD_GRIPPER",
     "BodyGeometry",
     "RobotGeometry",
-    "SimulatedArm",
     "add_robot_bodies",
     "baxter_geometry",
     "rpy_matrix",

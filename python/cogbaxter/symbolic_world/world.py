@@ -32,17 +32,11 @@ import itertools
 import random
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
-ARMS = ("left", "right")
-TABLES = ("left_table", "right_table", "shared_table")
-HOME = MappingProxyType({"left": "left_table", "right": "right_table"})
-REACH = MappingProxyType(
-    {
-        "left": ("left_table", "shared_table"),
-        "right": ("right_table", "shared_table"),
-    }
-)
+from cogbaxter.baxter.names import ARMS, OWN_TABLE, REACH, TABLES
+
+HOME = OWN_TABLE
+"""Each arm's own (home) table."""
 
 Action = tuple[str, ...]
 """A robotic action: ``(name, arm, ...)`` as in the table above."""

@@ -23,17 +23,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from cogbaxter.kinematics import ARMS
+from cogbaxter.baxter.names import JOINTS, check_arm
 from cogbaxter.spatial import GripperState
 from cogbaxter.vision import CameraModel
-
-JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
-"""An arm's joints, in the order of every configuration (``<arm>_s0`` ... ``<arm>_w2``)."""
-
-
-def _check_arm(arm: str) -> None:
-    if arm not in ARMS:
-        raise ValueError(f"arm: expected one of {ARMS}, got {arm!r}")
 
 
 @dataclass(frozen=True)
@@ -54,7 +46,7 @@ class JointTargets:
     positions: tuple[float, ...]
 
     def __post_init__(self) -> None:
-        _check_arm(self.arm)
+        check_arm(self.arm)
         try:
             positions = tuple(float(p) for p in self.positions)
         except (TypeError, ValueError):
@@ -89,7 +81,7 @@ class GripperCommand:
     close: bool
 
     def __post_init__(self) -> None:
-        _check_arm(self.arm)
+        check_arm(self.arm)
         object.__setattr__(self, "close", bool(self.close))
 
 
@@ -147,7 +139,6 @@ class CameraFrame:
 
 
 __all__ = [
-    "JOINTS",
     "ActuatorSetting",
     "ArmReading",
     "CameraFrame",
