@@ -1,0 +1,48 @@
+"""The data folder: every shipped file found through cogbaxter.data, and only one copy of each."""
+
+from pathlib import Path
+
+import pytest
+
+from cogbaxter import data, tr
+from cogbaxter.errors import CogbaxterError
+
+PACKAGE = Path(__file__).resolve().parents[2] / "python" / "cogbaxter"
+
+
+def test_the_shipped_files_are_found_by_name():
+    assert {"paper", "quiet", "hostile", "poor_lighting", "unknown_block"} <= set(
+        data.scenario_names()
+    )
+    assert data.program_names() == ("nilsson_tower", "one_arm_towers", "two_arm_towers")
+    for name in data.scenario_names():
+        assert data.scenario_path(name).read_text(encoding="utf-8").strip()
+    for name in data.program_names():
+        path = data.program_path(name)
+        assert data.program_text(name) == path.read_text(encoding="utf-8")
+        assert tr.load_file(path).source == str(path)
+    assert data.urdf_path().read_text(encoding="utf-8").lstrip().startswith("<?xml")
+
+
+@pytest.mark.parametrize(
+    ("find", "listed"),
+    [(data.scenario_path, "paper"), (data.program_path, "two_arm_towers")],
+)
+def test_an_unknown_name_lists_the_shipped_ones(find, listed):
+    with pytest.raises(
+        CogbaxterError, match=f"no shipped .* 'nowhere'; the shipped ones are .*{listed}"
+    ):
+        find("nowhere")
+
+
+def test_every_data_file_lives_in_the_data_folder_only():
+    # One copy that code finds: no scenario, program or robot model elsewhere in the package
+    # or at the top of the source tree.
+    strays = [
+        p
+        for suffix in ("*.toml", "*.qlg", "*.urdf")
+        for p in PACKAGE.rglob(suffix)
+        if PACKAGE / "data" not in p.parents
+    ]
+    strays += list((PACKAGE.parents[1] / "urdf").glob("*"))
+    assert strays == []
