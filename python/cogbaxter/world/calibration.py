@@ -20,7 +20,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cogbaxter.baxter.layout import REACH_BLOCK_EDGE, ArmHome, Table
+from cogbaxter.baxter.names import ARMS, REACH
+from cogbaxter.baxter.workspace import Workspace
 from cogbaxter.kinematics import IkSolver, baxter_chain
+from cogbaxter.world.scenario import CalibrationSettings
 
 GRASP_HEIGHTS = (REACH_BLOCK_EDGE / 2, 2.5 * REACH_BLOCK_EDGE)
 """Heights above the table top of the fingertips at which the miss is measured: a block on
@@ -131,6 +134,23 @@ def calibration_offsets(
     }
 
 
+def world_offsets(
+    settings: CalibrationSettings, workspace: Workspace
+) -> dict[str, NDArray[np.float64]]:
+    """Each arm's offsets in a world: the given ones, or drawn over its reachable tables.
+
+    Raises:
+        ValueError: for a miss range that no draw meets (see :func:`draw_offsets`).
+    """
+    if settings.offsets is not None:
+        return {arm: np.array(settings.offsets[arm], dtype=np.float64) for arm in ARMS}
+    arms = {
+        arm: (tuple(workspace.tables[name] for name in REACH[arm]), workspace.homes[arm])
+        for arm in ARMS
+    }
+    return calibration_offsets(arms, settings.miss, settings.seed)
+
+
 __all__ = [
     "GRASP_HEIGHTS",
     "MAX_DRAWS",
@@ -138,4 +158,5 @@ __all__ = [
     "dead_reckoning_miss",
     "draw_offsets",
     "grasp_configurations",
+    "world_offsets",
 ]

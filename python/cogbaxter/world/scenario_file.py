@@ -97,6 +97,7 @@ from cogbaxter.baxter.robot import WORLD_GRIPPER
 from cogbaxter.baxter.workspace import Workspace
 from cogbaxter.errors import CogbaxterError
 from cogbaxter.kinematics import IkSolver, baxter_chain
+from cogbaxter.world.calibration import world_offsets
 from cogbaxter.world.cameras import MODES, CameraSettings
 from cogbaxter.world.human import BlockStyle, EventKind, HumanEvent, HumanSettings
 from cogbaxter.world.scenario import (
@@ -214,6 +215,11 @@ def read_scenario(doc: config.Document, default_name: str = "scenario") -> World
         placed_stacks(scenario)
     except StackError as exc:
         raise top.sections("stacks")[exc.index].error(None, str(exc)) from None
+    try:  # the world draws the same offsets: a range no draw meets must fail here, located
+        world_offsets(calibration, scenario.workspace)
+    except ValueError as exc:
+        s = top.section("calibration")
+        raise s.error("miss" if "miss" in s else None, str(exc)) from None
     return scenario
 
 

@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from cogbaxter import vision
-from cogbaxter.baxter.names import ARMS, REACH
+from cogbaxter.baxter.names import ARMS
 from cogbaxter.baxter.placement import yaw_pose
 from cogbaxter.baxter.records import (
     ActuatorSetting,
@@ -43,7 +43,7 @@ from cogbaxter.baxter.robot import WORLD_GRIPPER
 from cogbaxter.baxter.scene import FLOOR, build_scene, snapshot_boxes
 from cogbaxter.spatial import SceneConfig
 from cogbaxter.world.arm import SimulatedArm
-from cogbaxter.world.calibration import calibration_offsets
+from cogbaxter.world.calibration import world_offsets
 from cogbaxter.world.cameras import HandCamera
 from cogbaxter.world.human import Human
 from cogbaxter.world.scenario import WorldScenario, placed_stacks
@@ -104,7 +104,7 @@ class BaxterWorld:
         self._count = 0  # substeps since the start: the exact clock
         self.timing = WorldTiming()
         ws = sc.workspace
-        offsets = self._offsets()
+        offsets = world_offsets(sc.calibration, ws)
         starts = {
             arm: np.array(sc.arms.start.get(arm, ws.homes[arm].joints), dtype=np.float64)
             for arm in self.arms
@@ -146,14 +146,6 @@ class BaxterWorld:
         self._deliver()
         self._readings = {arm: self._read(arm, np.zeros(3)) for arm in self.arms}
         self.truth = GroundTruth(self)
-
-    def _offsets(self) -> dict[str, NDArray[np.float64]]:
-        sc = self.scenario
-        if sc.calibration.offsets is not None:
-            return {arm: np.array(sc.calibration.offsets[arm], dtype=np.float64) for arm in ARMS}
-        ws = sc.workspace
-        arms = {arm: (tuple(ws.tables[name] for name in REACH[arm]), ws.homes[arm]) for arm in ARMS}
-        return calibration_offsets(arms, sc.calibration.miss, sc.calibration.seed)
 
     # -- time -------------------------------------------------------------------------------
 

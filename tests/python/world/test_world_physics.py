@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from world_helpers import EDGE, TABLE_TOP, drive, hold, ik_top_down, make_world
+from world_helpers import DETERMINISTIC, EDGE, TABLE_TOP, drive, hold, ik_top_down, make_world
 
 from cogbaxter.baxter import layout
 from cogbaxter.baxter.records import GripperCommand, JointTargets
@@ -196,7 +196,11 @@ def test_dead_reckoning_misses_the_table_positions_by_1_to_2_cm(seed):
                 for height in (EDGE / 2, 2.5 * EDGE):
                     asked = [x, y, table.top_centre[2] + height]
                     result = solver.solve_top_down(
-                        asked, yaw=home.yaw, seed=np.array(home.joints), yaw_symmetry=4
+                        asked,
+                        yaw=home.yaw,
+                        seed=np.array(home.joints),
+                        yaw_symmetry=4,
+                        options=DETERMINISTIC,
                     )
                     if result.ok:
                         true = chain.fk(result.q + offsets)[:2, 3]

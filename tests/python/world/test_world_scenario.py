@@ -206,6 +206,14 @@ BAD = [
     ),
     ("[calibration]\nmiss = [0.03, 0.01]\n", 2, 1, "0 <= least <= most", ""),
     (
+        # Accepted before, then the world failed to draw offsets, with no position.
+        "[calibration]\nmiss = [0.015, 0.0151]\n",
+        2,
+        1,
+        "calibration.miss: left arm: no calibration error in 200 draws",
+        "widen the range",
+    ),
+    (
         "[layout.left_table]\ncentre = [1.2, 0.7]\n",
         1,
         1,

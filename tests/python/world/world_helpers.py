@@ -8,7 +8,7 @@ from dataclasses import replace
 import numpy as np
 
 from cogbaxter.baxter.records import GripperCommand, JointTargets
-from cogbaxter.kinematics import IkSolver, baxter_chain
+from cogbaxter.kinematics import IkOptions, IkSolver, baxter_chain
 from cogbaxter.world.cameras import CameraSettings
 from cogbaxter.world.human import HumanSettings
 from cogbaxter.world.scenario import CalibrationSettings, Stack, WorldScenario
@@ -19,6 +19,9 @@ EDGE = 0.05
 # Small, slow cameras for tests about physics and the human: rendering is not what they test.
 CHEAP_CAMERA = CameraSettings(mode=(320, 200), rate=5.0, noise=0.0)
 PERFECT = CalibrationSettings(miss=(0.0, 0.0))
+# No wall-clock budget: on a loaded machine the default 5 ms can end a solve early, and the
+# answer would depend on the load.
+DETERMINISTIC = IkOptions(timeout=math.inf, max_attempts=50)
 
 
 def make_world(
@@ -42,7 +45,9 @@ def make_world(
 def ik_top_down(world: BaxterWorld, arm: str, p, yaw: float = math.pi) -> np.ndarray:
     """Joints the arm's own model says put the fingertips at ``p`` pointing down (dead
     reckoning), seeded from the measured joints."""
-    result = IkSolver(baxter_chain(arm)).solve_top_down(list(p), yaw=yaw, seed=world.reading(arm).q)
+    result = IkSolver(baxter_chain(arm)).solve_top_down(
+        list(p), yaw=yaw, seed=world.reading(arm).q, options=DETERMINISTIC
+    )
     assert result.ok, result.message
     return result.q
 
