@@ -18,7 +18,7 @@ key takes the default of its dataclass field in :mod:`cogbaxter.world.scenario`)
     solver_iterations = 10
 
     [blocks]                       # how every block is made
-    edge = 0.05
+    edge = 0.05                    # the robot knows it: Workspace.block_edge
     mass = 0.1
     friction = 0.6
     color = [214, 178, 122]
