@@ -1,7 +1,7 @@
 # docs/examples/tr.py
 from cogbaxter import tr
 
-program = tr.load_file("python/cogbaxter/tr/programs/two_arm_towers.qlg")
+program = tr.load_file("python/cogbaxter/data/programs/two_arm_towers.qlg")
 agent = tr.Agent(program)                          # or Agent(program, clock=my_clock)
 agent.start_task("makeTower(left, [a, b], left_table)", "t1")
 agent.set_percepts(["on_table(a, left_table)", "on_table(b, shared_table)"])

@@ -1,7 +1,6 @@
 # docs/examples/world.py
-from cogbaxter.world.records import GripperCommand, JointTargets
-from cogbaxter.world.scenario import load_scenario
-from cogbaxter.world.simulation import BaxterWorld
+from cogbaxter.baxter.records import GripperCommand, JointTargets
+from cogbaxter.world import BaxterWorld, load_scenario
 
 world = BaxterWorld(load_scenario("paper"))      # a shipped scenario, or a path to a file
 reading = world.reading("left")                  # ArmReading: joints, gripper, effort

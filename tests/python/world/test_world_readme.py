@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from cogbaxter.world.scenario import parse_scenario
+from cogbaxter.world.scenario_file import parse_scenario
 from cogbaxter.world.simulation import BaxterWorld
 
 SCENARIO = Path(__file__).resolve().parents[3] / "docs" / "examples" / "world_scenario.toml"
