@@ -36,13 +36,21 @@ def test_an_unknown_name_lists_the_shipped_ones(find, listed):
 
 
 def test_every_data_file_lives_in_the_data_folder_only():
-    # One copy that code finds: no scenario, program or robot model elsewhere in the package
-    # or at the top of the source tree.
+    # One copy that code finds: no scenario, program or robot model elsewhere in the package.
     strays = [
         p
         for suffix in ("*.toml", "*.qlg", "*.urdf")
         for p in PACKAGE.rglob(suffix)
         if PACKAGE / "data" not in p.parents
     ]
-    strays += list((PACKAGE.parents[1] / "urdf").glob("*"))
     assert strays == []
+
+
+def test_the_urdf_is_the_source_trees_one_copy():
+    # The model stays at the top of the source tree (urdf/, where the C++ tests read it); the
+    # data folder links to it, and a wheel packs the file the link resolves to.
+    link = PACKAGE / "data" / "baxter.urdf"
+    source = PACKAGE.parents[1] / "urdf" / "baxter.urdf"
+    assert link.is_symlink()
+    assert link.resolve() == source.resolve()
+    assert data.urdf_path().read_bytes() == source.read_bytes()

@@ -17,7 +17,7 @@ using testing::substeps;
 
 std::shared_ptr<const kinematics::Chain> left_arm() {
   return kinematics::Chain::from_urdf_file(
-      COGBAXTER_SOURCE_DIR "/python/cogbaxter/data/baxter.urdf", "base", "left_gripper");
+      COGBAXTER_SOURCE_DIR "/urdf/baxter.urdf", "base", "left_gripper");
 }
 
 // The URDF's collision cylinders of three links (radius 0.06).

@@ -28,16 +28,15 @@ PUBLISHED = {
 }
 
 
-def test_urdf_is_installed_with_the_package_and_matches_the_source_tree():
+def test_urdf_is_found_in_the_package_and_is_the_source_trees():
     path = kinematics.baxter_urdf_path()
     assert path.is_file()
     assert path.name == "baxter.urdf"
     assert path.parent.name == "data"
     assert path.parent.parent.name == "cogbaxter"
-    source = ROOT / "python" / "cogbaxter" / "data" / "baxter.urdf"
-    # The C++ tests read the source tree's file: a stale installed copy would make Python and
-    # C++ disagree.
-    assert path.read_bytes() == source.read_bytes(), "rerun scripts/setup to reinstall it"
+    source = ROOT / "urdf" / "baxter.urdf"
+    # The C++ tests read the source tree's file: Python must read the same model.
+    assert path.read_bytes() == source.read_bytes()
 
 
 def test_urdf_uses_primitive_geometry_only():
