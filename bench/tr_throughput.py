@@ -18,7 +18,7 @@ import statistics
 import time
 from pathlib import Path
 
-from cogbaxter.scenarios.symbolic_loop import tower_task
+from cogbaxter.scenarios.symbolic_run import tower_task
 from cogbaxter.scenarios.towers_symbolic import scattered_layout
 from cogbaxter.tr import Agent, load_file
 from cogbaxter.tr.naming import fact_to_term, term_to_action

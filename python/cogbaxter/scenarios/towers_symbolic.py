@@ -14,9 +14,9 @@ import random
 from collections.abc import Sequence
 from pathlib import Path
 
-from cogbaxter.scenarios.symbolic_loop import LoopTask, TowerRun, run_towers, tower_task
+from cogbaxter.scenarios.symbolic_run import LoopTask, TowerRun, run_towers, tower_task
 from cogbaxter.tr.program import load_file
-from cogbaxter.world.symbolic import HOME, TABLES, Human, SymbolicWorld, WorldConfig
+from cogbaxter.world.symbolic import HOME, TABLES, Event, Human, SymbolicWorld, WorldConfig
 
 PROGRAMS = Path(__file__).resolve().parent.parent / "tr" / "programs"
 DEFAULT_PROGRAM = PROGRAMS / "two_arm_towers.qlg"
@@ -138,6 +138,12 @@ def main(argv: list[str]) -> int:
     return 0 if len(run.done) == len(tasks) and not run.errors and not run.violations else 1
 
 
+def _events(run: TowerRun, human: Human) -> list[Event]:
+    # The human's interventions while the run lasted (it may act again in the period that
+    # ends the last cycle).
+    return [event for event in human.log if event.time <= run.time]
+
+
 def _print_timeline(run: TowerRun, tasks: Sequence[LoopTask], human: Human) -> None:
     for task in tasks:
         print(f"\n{task.name}: {task.call}")
@@ -146,9 +152,9 @@ def _print_timeline(run: TowerRun, tasks: Sequence[LoopTask], human: Human) -> N
                 actions = ", ".join(entry.actions) or "()"
                 print(f"  {entry.time:7.2f}  {' > '.join(entry.chain)}")
                 print(f"  {'':7}    actions: {actions}")
-    if human.log:
+    if (events := _events(run, human)):
         print("\nhuman:")
-        for event in human.log:
+        for event in events:
             onto = f" onto {event.onto}" if event.onto else ""
             print(f"  {event.time:7.2f}  {event.kind} {event.block}{onto}")
 
@@ -163,7 +169,7 @@ def _print_summary(run: TowerRun, tasks: Sequence[LoopTask], human: Human) -> No
     rate = run.cycles / run.wall if run.wall > 0 else float("inf")
     print(
         f"  {run.cycles} TR cycles over {run.time:.2f} simulated s, {run.wall:.3f} s wall "
-        f"({rate:.0f} cycles/s); {len(human.log)} human interventions; "
+        f"({rate:.0f} cycles/s); {len(_events(run, human))} human interventions; "
         f"{run.clashes} arm clashes over the shared table"
     )
     for problem in run.errors + run.violations:

@@ -13,7 +13,7 @@ import re
 from collections.abc import Sequence
 
 from cogbaxter.errors import CogbaxterError, read_source
-from cogbaxter.scenarios.symbolic_loop import LoopTask, TimelineEntry, run_towers
+from cogbaxter.scenarios.symbolic_run import LoopTask, TimelineEntry, run_towers
 from cogbaxter.scenarios.towers_symbolic import scattered_layout
 from cogbaxter.tr.naming import atom_to_name
 from cogbaxter.tr.program import ProgramError, check_text, load_file
@@ -124,19 +124,12 @@ def _run(args: argparse.Namespace) -> int:
     except ValueError as exc:
         raise CogbaxterError(str(exc)) from exc
     _print_run(tasks, run.timeline, run.done, run.errors + run.violations)
-    piles = [
-        f"{table}: {'/'.join(_piles(world, table))}" for table in TABLES if _piles(world, table)
-    ]
+    piles = [f"{table}: {'/'.join(table_piles)}" for table, table_piles in run.piles.items()]
     print(
         f"{run.cycles} cycles, {run.time:.2f} simulated s; final piles (bottom first): "
         + "; ".join(piles)
     )
     return 0 if len(run.done) == len(tasks) and not run.errors else 1
-
-
-def _piles(world: SymbolicWorld, table: str) -> list[str]:
-    tops = [b for b in world.blocks if world.clear(b) and world.table_of(b) == table]
-    return ["".join(reversed(world.pile(top))) for top in tops]
 
 
 def _print_run(

@@ -34,6 +34,7 @@ advances it by ``period`` seconds.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
@@ -47,7 +48,7 @@ from cogbaxter.hierarchy import (
     Policy,
     PolicyFamily,
 )
-from cogbaxter.tr.agent import Agent, AgentState
+from cogbaxter.tr.agent import Agent, AgentState, Reaction
 from cogbaxter.tr.naming import fact_to_term, term_to_action
 from cogbaxter.tr.program import Program
 from cogbaxter.tr.terms import format_term
@@ -76,11 +77,14 @@ class TRBelief:
         state: the agent state (belief store, tasks and their call chains, resource queue).
         time: the time of the belief, seconds.
         cycles: observation updates so far.
+        reaction: what the last re-evaluation reported (which chains changed, the errors it
+            ended tasks with); None in a belief no action update has made yet.
     """
 
     state: AgentState
     time: float
     cycles: int = 0
+    reaction: Reaction | None = None
 
     @property
     def tasks(self) -> tuple[str, ...]:
@@ -110,6 +114,42 @@ def robotic_actions(actions: frozenset[Any]) -> frozenset[tuple[str, ...]]:
     return frozenset(a for a in actions if not isinstance(a, RunningTasks))
 
 
+Fact = tuple[str, ...]
+"""A percept fact in world names, ``("on", "A", "B")``."""
+
+
+class PerceptFilter:
+    """The percepts a program declares: which facts its TR node can observe.
+
+    A sensing function into a TR node passes the facts it reads through the filter, so that
+    the node receives exactly the percepts its program declares (a world usually knows
+    more, such as the arm-location percepts another program uses).
+
+    Args:
+        program: the loaded TR program.
+    """
+
+    def __init__(self, program: Program) -> None:
+        self.declared = frozenset(
+            key for key, info in program.symbols.relations.items() if info.kind == "percept"
+        )
+
+    def accepts(self, value: object) -> bool:
+        """Whether ``value`` is a fact of a declared percept, with string arguments."""
+        return (
+            isinstance(value, tuple)
+            and len(value) >= 1
+            and isinstance(value[0], str)
+            and (value[0], len(value) - 1) in self.declared
+            and all(isinstance(arg, str) for arg in value[1:])
+        )
+
+    def __call__(self, facts: Iterable[Fact]) -> frozenset[Fact]:
+        """The facts among ``facts`` that the program declares as percepts."""
+        declared = self.declared
+        return frozenset(fact for fact in facts if (fact[0], len(fact) - 1) in declared)
+
+
 def tr_node(
     program: Program,
     name: str = "tr",
@@ -132,10 +172,11 @@ def tr_node(
     Raises:
         ValueError: for bad requests (unknown procedure, repeated name).
     """
-    if period <= 0:
-        raise ValueError(f"period must be positive, got {period}")
-    initial_set = frozenset(initial)
-    accepted = tuple(dict.fromkeys([*requests, *initial_set]))
+    if not (math.isfinite(period) and period > 0):
+        raise ValueError(f"period must be positive and finite, got {period}")
+    initial_tasks = tuple(dict.fromkeys(initial))
+    initial_set = frozenset(initial_tasks)
+    accepted = tuple(dict.fromkeys([*requests, *initial_tasks]))
     names = [request.name for request in accepted]
     if len(set(names)) != len(names):
         raise ValueError(f"task requests must have distinct names, got {sorted(names)}")
@@ -143,6 +184,9 @@ def tr_node(
     for request in accepted:
         probe.start_task(request.call, request.name)  # validates the call
     accepted_set = frozenset(accepted)
+    # Tasks start in the order they were accepted, whatever the order of the set that asks
+    # for them: the resource queue serves tasks first come, first served.
+    rank = {request: index for index, request in enumerate(accepted)}
 
     @functools.lru_cache(maxsize=4)
     def react(
@@ -155,12 +199,12 @@ def tr_node(
         for running in list(agent.state.tasks):
             if running not in wanted:
                 agent.kill_task(running)
-        for request in tasks:
+        for request in sorted(tasks, key=rank.__getitem__):
             if request.name not in agent.state.tasks:
                 agent.start_task(request.call, request.name)
         reaction = agent.react(belief.time)
         actions = frozenset(term_to_action(action) for action in reaction.action_set)
-        return actions, TRBelief(agent.state, belief.time, belief.cycles)
+        return actions, TRBelief(agent.state, belief.time, belief.cycles, reaction)
 
     run_tasks: PolicyFamily[frozenset[TaskRequest], TRBelief, Any] = PolicyFamily(
         "run tasks",
@@ -173,20 +217,7 @@ def tr_node(
     def select(parameters: frozenset[TaskRequest]) -> Policy[TRBelief, Any]:
         return run_tasks(frozenset(parameters)) if parameters else initial_policy
 
-    declared = {
-        (key[0], key[1])
-        for key, info in program.symbols.relations.items()
-        if info.kind == "percept"
-    }
-
-    def percept(value: object) -> bool:
-        return (
-            isinstance(value, tuple)
-            and len(value) >= 1
-            and isinstance(value[0], str)
-            and (value[0], len(value) - 1) in declared
-            and all(isinstance(arg, str) for arg in value[1:])
-        )
+    declared = PerceptFilter(program)
 
     def observe(percepts: frozenset[tuple[str, ...]], belief: TRBelief) -> TRBelief:
         state = belief.state.copy()
@@ -215,7 +246,7 @@ def tr_node(
         belief_states=OfType(TRBelief, description="TR beliefs"),
         actions=OfType((tuple, RunningTasks), description="robotic actions and RunningTasks"),
         task_parameters=FiniteSet(accepted),
-        observations=OfType(tuple, percept, "percepts the program declares"),
+        observations=OfType(tuple, declared.accepts, "percepts the program declares"),
     )
     return CognitiveNode(
         name=name,

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from cogbaxter.scenarios.symbolic_loop import run_towers, tower_task
+from cogbaxter.scenarios.symbolic_run import run_towers, tower_task
 from cogbaxter.tr import Agent, load_file
 from cogbaxter.tr.naming import fact_to_term, term_to_action
 from cogbaxter.world.symbolic import HOME, TABLES, Human, SymbolicWorld, WorldConfig
