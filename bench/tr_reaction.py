@@ -27,8 +27,7 @@ import statistics
 import time
 from pathlib import Path
 
-from cogbaxter.scenarios.symbolic_run import tower_task
-from cogbaxter.scenarios.towers_symbolic import scattered_layout
+from cogbaxter.scenarios.symbolic_run import scattered_layout, tower_task
 from cogbaxter.tr import Agent, load_file
 from cogbaxter.tr.naming import fact_to_term, term_to_action
 from cogbaxter.world.symbolic import SymbolicWorld

@@ -23,8 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from cogbaxter.hierarchy import ActiveHierarchy, Observer, Policy, update
-from cogbaxter.scenarios.symbolic_run import tower_hierarchy, tower_task
-from cogbaxter.scenarios.towers_symbolic import scattered_layout
+from cogbaxter.scenarios.symbolic_run import scattered_layout, tower_hierarchy, tower_task
 from cogbaxter.tr import Agent, load_file
 from cogbaxter.tr.naming import fact_to_term, term_to_action
 from cogbaxter.tr.node import PerceptFilter

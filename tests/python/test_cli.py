@@ -6,7 +6,7 @@ import sys
 import pytest
 
 from cogbaxter.cli import main
-from cogbaxter.scenarios import SCENARIOS
+from cogbaxter.cli.scenarios import SCENARIOS
 
 
 def test_help_lists_every_scenario(capsys):

@@ -12,9 +12,12 @@ properties.
 
 from __future__ import annotations
 
+import random
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
 from typing import Any
 
 from cogbaxter.hierarchy import (
@@ -30,7 +33,7 @@ from cogbaxter.tr.naming import blocks_term
 from cogbaxter.tr.node import PerceptFilter, TaskRequest, TRBelief, robotic_actions, tr_node
 from cogbaxter.tr.program import Program
 from cogbaxter.tr.terms import format_term
-from cogbaxter.world.symbolic import Human, SymbolicWorld
+from cogbaxter.world.symbolic import TABLES, Human, SymbolicWorld
 from cogbaxter.world.symbolic_node import (
     SYMBOLIC_WORLD,
     SymbolicEnvironment,
@@ -40,6 +43,9 @@ from cogbaxter.world.symbolic_node import (
 
 TR = "tr"
 """The TR node's name in the tower hierarchy."""
+
+TWO_ARM_TOWERS = Path(str(resources.files("cogbaxter") / "tr" / "programs" / "two_arm_towers.qlg"))
+"""The shipped two-arm tower program: ``makeTower(arm, blocks, table)``."""
 
 
 @dataclass(frozen=True)
@@ -118,6 +124,20 @@ def piles(world: SymbolicWorld) -> dict[str, list[str]]:
     return found
 
 
+def scattered_layout(blocks: Sequence[str], rng: random.Random) -> dict[str, list[list[str]]]:
+    """The blocks in random piles of up to three over the three tables."""
+    order = list(blocks)
+    rng.shuffle(order)
+    piles: dict[str, list[list[str]]] = {table: [] for table in TABLES}
+    for block in order:
+        table = rng.choice(TABLES)
+        if piles[table] and len(piles[table][-1]) < 3 and rng.random() < 0.5:
+            piles[table][-1].append(block)
+        else:
+            piles[table].append([block])
+    return {table: table_piles for table, table_piles in piles.items() if table_piles}
+
+
 def scheduling_violations(
     before: ResourceState,
     after: ResourceState,
@@ -130,20 +150,20 @@ def scheduling_violations(
     """
     found = []
     running = list(after.running)
-    for index, (task, resources) in enumerate(running):
+    for index, (task, held) in enumerate(running):
         for other, others in running[index + 1 :]:
-            if resources and others and overlap(resources, others):
-                found.append(f"{task} and {other} both hold {resources} / {others}")
+            if held and others and overlap(held, others):
+                found.append(f"{task} and {other} both hold {held} / {others}")
     was_running = {task for task, _ in before.running}
     queue_before = [task for task, _ in before.waiting]
     still_waiting = dict(after.waiting)
-    for task, resources in after.running:
+    for task, taken in after.running:
         if task in was_running or task not in queue_before:
             continue
         for ahead in queue_before[: queue_before.index(task)]:
             wanted = still_waiting.get(ahead)
-            if wanted and overlap(wanted, resources):
-                found.append(f"{task} jumped ahead of {ahead} for {resources}")
+            if wanted and overlap(wanted, taken):
+                found.append(f"{task} jumped ahead of {ahead} for {taken}")
     return found
 
 

@@ -1,18 +1,17 @@
-"""``cogbaxter run world``: run the simulated Baxter world open-loop and look at it.
+"""An open-loop run of the simulated Baxter world, writing camera frames as PNGs.
 
 The world of a scenario file runs under the one-node ``reach`` hierarchy
-(:mod:`cogbaxter.world.demo`): each arm goes through the fingertip positions given with
-``--visit`` by dead reckoning (IK on the robot's own model), or stays at home. The command
-writes a few frames of each hand camera and a third-person view as PNGs, and prints what
-happened: the human's events, where the blocks ended up, each arm's dead-reckoning miss.
+(:mod:`cogbaxter.world.demo`): each arm goes through the fingertip positions it is given by
+dead reckoning (IK on the robot's own model), or stays at home. A few frames of each hand
+camera are written, and at the end a third-person view. ``cogbaxter run world``
+(:mod:`cogbaxter.cli.world`) prints what happened.
 """
 
 from __future__ import annotations
 
-import argparse
-import math
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import cv2
@@ -21,105 +20,92 @@ import numpy as np
 from cogbaxter.hierarchy import ActiveHierarchy, update
 from cogbaxter.vision import CameraModel, look_at
 from cogbaxter.world.demo import Waypoint, reach_hierarchy
-from cogbaxter.world.scenario import builtin_scenarios, load_scenario
+from cogbaxter.world.scenario import WorldScenario
 from cogbaxter.world.simulation import BaxterWorld
 
 
-def parse_visit(text: str) -> tuple[str, Waypoint]:
-    """``left:0.45,0.70,-0.05`` -> the left arm's fingertips to (0.45, 0.70, -0.05), yaw pi.
+@dataclass
+class WorldRun:
+    """What an open-loop run did, filled as it goes.
+
+    Attributes:
+        world: the simulated world (its truth says where everything ended up); None until
+            it is built.
+        cycles: update cycles completed.
+        wall: wall-clock seconds spent.
+        written: the PNG files written, in order.
+    """
+
+    world: BaxterWorld | None = None
+    cycles: int = 0
+    wall: float = 0.0
+    written: list[Path] = field(default_factory=list)
+
+
+def write_png(path: Path, image: np.ndarray) -> None:
+    """Writes an RGB (or grey) image as a PNG.
 
     Raises:
-        argparse.ArgumentTypeError: for anything else.
+        OSError: if it cannot be written.
     """
-    arm, _, rest = text.partition(":")
-    try:
-        x, y, z = (float(v) for v in rest.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected ARM:X,Y,Z, got {text!r}") from None
-    if arm not in ("left", "right"):
-        raise argparse.ArgumentTypeError(f"the arm must be left or right, got {arm!r}")
-    return arm, Waypoint((x, y, z), yaw=math.pi, dwell=0.5)
-
-
-def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="cogbaxter run world",
-        description="Run the simulated Baxter world open-loop and write camera frames as PNGs.",
-        epilog="shipped scenarios: " + ", ".join(builtin_scenarios()),
-    )
-    parser.add_argument(
-        "--scenario", default="paper", metavar="NAME|FILE", help="a shipped scenario or a file"
-    )
-    parser.add_argument("--seconds", type=float, default=3.0, help="simulated time (default 3)")
-    parser.add_argument(
-        "--visit",
-        action="append",
-        type=parse_visit,
-        default=[],
-        metavar="ARM:X,Y,Z",
-        help="a fingertip position (base frame) for an arm to go to, in order (repeatable)",
-    )
-    parser.add_argument(
-        "--frames", type=int, default=3, help="camera frames per arm to write (default 3)"
-    )
-    parser.add_argument("--out", type=Path, default=Path("out/world"), help="folder for PNGs")
-    return parser
-
-
-def _write(path: Path, image: np.ndarray) -> None:
     bgr = image[:, :, ::-1] if image.ndim == 3 else image
     if not cv2.imwrite(str(path), np.ascontiguousarray(bgr)):
         raise OSError(f"cannot write {path}")
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Runs the command; returns the exit status."""
-    args = _parser().parse_args(argv)
-    if args.seconds <= 0 or args.frames < 0:
-        print("cogbaxter run world: --seconds must be positive and --frames not negative")
-        return 2
-    scenario = load_scenario(args.scenario)
+def run_open_loop(
+    scenario: WorldScenario,
+    visits: Mapping[str, Sequence[Waypoint]],
+    seconds: float,
+    frames: int,
+    out: Path,
+    *,
+    result: WorldRun | None = None,
+) -> WorldRun:
+    """Runs the world for ``seconds`` under the reach hierarchy, writing ``frames`` frames per
+    arm (spread over the run) and a final overview into ``out`` (created if missing).
+
+    Args:
+        scenario: the world to run.
+        visits: per arm, the fingertip positions to go through, in order.
+        seconds: simulated time to run, above 0.
+        frames: camera frames per arm to write, 0 or more.
+        out: the folder for the PNGs.
+        result: the record to fill (a new one by default); filled as the run goes, so a
+            caller whose run is interrupted keeps every frame written so far.
+
+    Raises:
+        ValueError: for ``seconds`` not above 0 or ``frames`` below 0.
+        OSError: if the folder or a file cannot be written.
+    """
+    if not (np.isfinite(seconds) and seconds > 0) or frames < 0:
+        raise ValueError("seconds must be positive and finite, frames not negative")
     world = BaxterWorld(scenario)
-    waypoints: dict[str, list[Waypoint]] = {}
-    for arm, waypoint in args.visit:
-        waypoints.setdefault(arm, []).append(waypoint)
+    result = WorldRun() if result is None else result
+    result.world = world
+    waypoints = {arm: list(points) for arm, points in visits.items()}
     x = ActiveHierarchy.initial(reach_hierarchy(world, waypoints))
-    cycles = max(1, round(args.seconds / world.cycle_period))
-    keep = {round(k * (cycles - 1) / max(1, args.frames - 1)) for k in range(args.frames)}
-    args.out.mkdir(parents=True, exist_ok=True)
-    written: list[Path] = []
+    cycles = max(1, round(seconds / world.cycle_period))
+    keep = {round(k * (cycles - 1) / max(1, frames - 1)) for k in range(frames)}
+    out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    for cycle in range(cycles):
-        x = update(x)
-        if cycle in keep:
-            for arm in world.arms:
-                frame = world.frame(arm)
-                if frame is not None:
-                    path = args.out / f"{scenario.name}_{arm}_{frame.sequence:04d}.png"
-                    _write(path, frame.image)
-                    written.append(path)
-    wall = time.perf_counter() - start
+    try:
+        for cycle in range(cycles):
+            x = update(x)
+            result.cycles += 1
+            if cycle in keep:
+                for arm in world.arms:
+                    frame = world.frame(arm)
+                    if frame is not None:
+                        path = out / f"{scenario.name}_{arm}_{frame.sequence:04d}.png"
+                        write_png(path, frame.image)
+                        result.written.append(path)
+    finally:
+        result.wall = time.perf_counter() - start
     overview = world.truth.view(
         look_at((1.9, 0.0, 0.8), (0.35, 0.0, -0.25)), CameraModel.baxter_hand(1280, 800)
     )
-    path = args.out / f"{scenario.name}_overview.png"
-    _write(path, overview)
-    written.append(path)
-    print(
-        f"{scenario.name}: {world.time:.2f} simulated s in {wall:.2f} s "
-        f"({world.time / wall:.1f}x real time)"
-    )
-    for entry in world.truth.events:
-        status = "" if entry.applied else " (skipped)"
-        print(f"  {entry.time:7.2f} s  {entry.kind.value:<6} {entry.details}{status}")
-    print("piles:", ", ".join(f"{t}: {' '.join(p)}" for t, p in world.truth.piles().items()))
-    for arm in world.arms:
-        model = world.simulated_arm(arm).X_BaseGripper()[:3, 3]
-        true = world.truth.X_BaseGripper(arm)[:3, 3]
-        miss = float(np.linalg.norm((true - model)[:2])) * 1000
-        print(f"{arm} arm: the model puts the fingertips {miss:.1f} mm from where they are")
-    print("wrote", ", ".join(str(p) for p in written))
-    return 0
-
-
-__all__ = ["main", "parse_visit"]
+    path = out / f"{scenario.name}_overview.png"
+    write_png(path, overview)
+    result.written.append(path)
+    return result

@@ -68,4 +68,4 @@ def test_the_towers_scenario_builds_its_towers(capsys):
 
 def test_the_scenario_rejects_bad_towers(capsys):
     assert main(["run", "towers-symbolic", "--tower", "middle:AB"]) == 2
-    assert "the arm must be one of" in capsys.readouterr().out
+    assert "the arm must be one of" in capsys.readouterr().err

@@ -1,15 +1,15 @@
-"""``cogbaxter run parking``: run the parking example, print a summary, plot the run."""
+"""A parking run: the hierarchy under update for some cycles, and what each cycle did.
+
+``cogbaxter run parking`` (:mod:`cogbaxter.cli.parking`) runs it, prints :func:`summary` (and
+:func:`table`) and draws the run with :func:`cogbaxter.examples.parking.chart.chart`.
+"""
 
 from __future__ import annotations
 
-import argparse
 from dataclasses import dataclass
-from pathlib import Path
 
-from cogbaxter import plot
 from cogbaxter.examples.parking.hierarchy import TARGET, ParkingSettings, parking_hierarchy
-from cogbaxter.examples.parking.symbolic import STATES
-from cogbaxter.examples.parking.world import CarSensors, Gaussian
+from cogbaxter.examples.parking.world import Gaussian
 from cogbaxter.hierarchy import ActiveHierarchy, Recorder, update
 
 
@@ -34,25 +34,34 @@ class Step:
     move: float
 
 
-def simulate(settings: ParkingSettings, steps: int) -> list[Step]:
-    """Runs ``steps`` update cycles and returns what each one did."""
+def simulate(settings: ParkingSettings, steps: int, trace: list[Step] | None = None) -> list[Step]:
+    """Runs ``steps`` update cycles and returns what each one did.
+
+    Args:
+        settings: the run.
+        steps: update cycles to run.
+        trace: the list to append each cycle's :class:`Step` to (a new one by default). It
+            grows cycle by cycle, so a caller whose run is interrupted (Ctrl-C) keeps every
+            complete cycle.
+    """
     x = ActiveHierarchy.initial(parking_hierarchy(settings))
     recorder = Recorder()
-    positions = []
-    for _ in range(steps):
-        positions.append(x["world"].belief.position)
+    trace = [] if trace is None else trace
+    for k in range(steps):
+        position = x["world"].belief.position
         x = update(x, recorder)
-    return [
-        Step(
-            step=k,
-            true_position=position,
-            estimate=cycle["estimator"].sensed_belief,
-            state=cycle["symbolic"].sensed_belief,
-            command=cycle["symbolic"].actions,
-            move=next(iter(cycle["world"].actions)),
+        cycle = recorder.cycles[-1]
+        trace.append(
+            Step(
+                step=k,
+                true_position=position,
+                estimate=cycle["estimator"].sensed_belief,
+                state=cycle["symbolic"].sensed_belief,
+                command=cycle["symbolic"].actions,
+                move=next(iter(cycle["world"].actions)),
+            )
         )
-        for k, (position, cycle) in enumerate(zip(positions, recorder.cycles, strict=True))
-    ]
+    return trace
 
 
 def parked(trace: list[Step], settle: int = 20) -> bool:
@@ -88,60 +97,3 @@ def summary(trace: list[Step]) -> str:
         f"estimate {last.estimate.mean:.4f} ± {last.estimate.std:.4f} m, {verdict} "
         f"in [{TARGET[0]}, {TARGET[1]}] m"
     )
-
-
-def chart(trace: list[Step]) -> plot.Chart:
-    """True position, estimate with a ±2σ band, and the symbolic state over time."""
-    steps = [s.step for s in trace]
-    means = [s.estimate.mean for s in trace]
-    stds = [s.estimate.std for s in trace]
-    figure = plot.Chart("Parking: the cognitive hierarchy of Figure 2(b)", "step")
-    distance = figure.panel("distance to the wall", "metres", weight=2.0)
-    distance.span(*TARGET, plot.GREEN, label="target")
-    distance.band(
-        steps,
-        [m - 2 * d for m, d in zip(means, stds, strict=True)],
-        [m + 2 * d for m, d in zip(means, stds, strict=True)],
-        plot.ORANGE,
-        label="+-2 sigma",
-    )
-    distance.line(steps, means, plot.ORANGE, "N1 estimate")
-    distance.line(steps, [s.true_position for s in trace], plot.BLUE, "true")
-    sigma = figure.panel("N1 standard deviation", "metres")
-    sigma.line(steps, stds, plot.ORANGE, "sigma")
-    state = figure.panel("N2 symbolic state", categories=STATES)
-    state.steps(steps, [s.state for s in trace], plot.RED, "N2 belief")
-    return figure
-
-
-def main(argv: list[str]) -> int:
-    """Entry point of ``cogbaxter run parking``."""
-    parser = argparse.ArgumentParser(
-        prog="cogbaxter run parking",
-        description="The paper's running example: a car parks 0.2-0.3 m from a wall.",
-    )
-    parser.add_argument("--start", type=float, default=0.8, help="true initial distance, m")
-    parser.add_argument("--steps", type=int, default=300, help="update cycles to run")
-    parser.add_argument("--seed", type=int, default=0, help="seed of all sensor and motion noise")
-    parser.add_argument("--camera-std", type=float, default=CarSensors.camera_std, metavar="M")
-    parser.add_argument("--laser-std", type=float, default=CarSensors.laser_std, metavar="M")
-    parser.add_argument("--table", action="store_true", help="print every cycle")
-    parser.add_argument(
-        "--plot",
-        type=Path,
-        default=Path("out/parking.png"),
-        metavar="PNG",
-        help="where to write the plot (default: %(default)s)",
-    )
-    parser.add_argument("--no-plot", action="store_true", help="write no plot")
-    args = parser.parse_args(argv)
-    if args.start < 0 or args.steps < 1 or args.camera_std <= 0 or args.laser_std <= 0:
-        parser.error("--start must be >= 0, --steps >= 1 and the standard deviations > 0")
-    sensors = CarSensors(camera_std=args.camera_std, laser_std=args.laser_std, seed=args.seed)
-    trace = simulate(ParkingSettings(start=args.start, sensors=sensors), args.steps)
-    if args.table:
-        print(table(trace))
-    print(summary(trace))
-    if not args.no_plot:
-        print(f"parking: plot written to {chart(trace).save(args.plot)}")
-    return 0

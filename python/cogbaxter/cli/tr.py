@@ -2,7 +2,8 @@
 
 ``check`` loads a TR program and prints every load-time error with its file:line:column,
 or ``ok`` and a summary of what it declares. ``run`` starts the given tasks against the
-symbolic blocks world and prints each task's rule-firing timeline.
+symbolic blocks world (:func:`cogbaxter.scenarios.symbolic_run.run_towers`) and prints each
+task's rule-firing timeline.
 """
 
 from __future__ import annotations
@@ -10,11 +11,12 @@ from __future__ import annotations
 import argparse
 import random
 import re
-from collections.abc import Sequence
+import sys
 
+from cogbaxter.cli import arguments
+from cogbaxter.cli.output import USAGE, interrupted
 from cogbaxter.errors import CogbaxterError, read_source
-from cogbaxter.scenarios.symbolic_run import LoopTask, TimelineEntry, run_towers
-from cogbaxter.scenarios.towers_symbolic import scattered_layout
+from cogbaxter.scenarios.symbolic_run import LoopTask, TowerRun, run_towers, scattered_layout
 from cogbaxter.tr.naming import atom_to_name
 from cogbaxter.tr.program import ProgramError, check_text, load_file
 from cogbaxter.world.symbolic import TABLES, Human, SymbolicWorld, WorldConfig
@@ -35,6 +37,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:  # type: ignore[ty
         action="store_true",
         help="skip constructs outside the supported subset (with a warning)",
     )
+    check.set_defaults(handler=check_command)
     run = sub.add_parser("run", help="run tasks of a program against a world")
     run.add_argument("program", metavar="PROGRAM", help="a TeleoR program file")
     run.add_argument(
@@ -52,35 +55,41 @@ def add_parser(commands: argparse._SubParsersAction) -> None:  # type: ignore[ty
     )
     run.add_argument(
         "--layout",
+        type=layout_argument,
         metavar="TABLE:PILES;...",
         help="initial piles, bottom block first, piles separated by '/', e.g. "
         "'left_table:AB/C;shared_table:D' (default: the blocks named in "
         "the tasks, scattered at random)",
     )
-    run.add_argument("--seed", type=int, default=0, help="layout and human seed")
-    run.add_argument("--rate", type=float, default=0.0, help="human interventions per second")
-    run.add_argument("--interfere-until", type=float, default=30.0, metavar="SECONDS")
-    run.add_argument("--dt", type=float, default=0.25, help="cycle period, seconds")
-    run.add_argument("--until", type=float, default=300.0, help="stop after (s)")
+    run.add_argument("--seed", type=arguments.integer, default=0, help="layout and human seed")
+    run.add_argument(
+        "--rate",
+        type=arguments.non_negative_float,
+        default=0.0,
+        help="human interventions per second",
+    )
+    run.add_argument(
+        "--interfere-until", type=arguments.non_negative_float, default=30.0, metavar="SECONDS"
+    )
+    run.add_argument("--dt", type=arguments.positive_float, default=0.25, help="cycle period, s")
+    run.add_argument(
+        "--until", type=arguments.non_negative_float, default=300.0, help="stop after (s)"
+    )
     run.add_argument("--skip-unsupported", action="store_true")
+    run.set_defaults(handler=run_command)
 
 
-def main(args: argparse.Namespace) -> int:
-    """Runs ``tr check`` or ``tr run``; returns the exit status."""
-    if args.tr_command == "check":
-        return _check(args.program, args.skip_unsupported)
-    return _run(args)
-
-
-def _check(path: str, skip_unsupported: bool) -> int:
+def check_command(args: argparse.Namespace) -> int:
+    """``tr check``: prints every load-time error, or ``ok`` and the program's summary."""
+    path = args.program
     text = read_source(path)
-    errors, warnings, _, _ = check_text(text, path, skip_unsupported)
+    errors, warnings, _, _ = check_text(text, path, args.skip_unsupported)
     for warning in warnings:
         print(warning)
     if errors:
         print(ProgramError(errors))
         return 1
-    program = load_file(path, skip_unsupported)
+    program = load_file(path, args.skip_unsupported)
     print(f"{path}: ok")
     print(program.summary())
     return 0
@@ -90,26 +99,42 @@ def parse_layout(text: str) -> dict[str, list[list[str]]]:
     """``left_table:AB/C;shared_table:D`` -> piles per table, bottom block first.
 
     Raises:
-        ValueError: for an unknown table or a malformed pile.
+        ValueError: for an unknown table, a malformed pile or a block named twice.
     """
     layout: dict[str, list[list[str]]] = {}
+    seen: set[str] = set()
     for part in filter(None, (p.strip() for p in text.split(";"))):
-        table, _, piles = part.partition(":")
+        table, colon, piles = part.partition(":")
         if table not in TABLES:
-            raise ValueError(f"unknown table {table!r} in the layout")
+            raise ValueError(f"unknown table {table!r} (known: {', '.join(TABLES)})")
+        if not colon:
+            raise ValueError(f"{part!r}: write TABLE:PILES")
         for pile in piles.split("/"):
             if not re.fullmatch(r"[A-Z]+", pile):
                 raise ValueError(f"pile {pile!r}: write capital block letters")
+            for block in pile:
+                if block in seen:
+                    raise ValueError(f"pile {pile!r}: block {block} is placed twice")
+                seen.add(block)
             layout.setdefault(table, []).append(list(pile))
     return layout
 
 
-def _run(args: argparse.Namespace) -> int:
+def layout_argument(text: str) -> dict[str, list[list[str]]]:
+    """:func:`parse_layout` as an argparse type."""
+    try:
+        return parse_layout(text)
+    except ValueError as exc:
+        raise arguments.Error(str(exc)) from None
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """``tr run``: runs the tasks in the symbolic world and prints what happened."""
     program = load_file(args.program, args.skip_unsupported)
     tasks = [LoopTask(f"task{i}", call) for i, call in enumerate(args.task, start=1)]
     rng = random.Random(args.seed)
     if args.layout:
-        layout = parse_layout(args.layout)
+        layout = args.layout
     else:
         blocks = sorted(
             {atom_to_name(a) for call in args.task for a in re.findall(r"\b[a-z]\b", call)}
@@ -117,34 +142,44 @@ def _run(args: argparse.Namespace) -> int:
         layout = scattered_layout(blocks, rng)
     world = SymbolicWorld(layout, WorldConfig(), seed=args.seed)
     human = Human(rate=args.rate, until=args.interfere_until, seed=args.seed)
+    run = TowerRun()
     try:
-        run = run_towers(
-            program, world, tasks, human=human, dt=args.dt, until=args.until, check_scheduling=True
+        run_towers(
+            program,
+            world,
+            tasks,
+            human=human,
+            dt=args.dt,
+            until=args.until,
+            check_scheduling=True,
+            result=run,
         )
+    except KeyboardInterrupt:
+        _print_run(tasks, run)
+        return interrupted(f"{run.cycles} cycles completed")
     except ValueError as exc:
-        raise CogbaxterError(str(exc)) from exc
-    _print_run(tasks, run.timeline, run.done, run.errors + run.violations)
+        if isinstance(exc, CogbaxterError):
+            raise
+        # Only a task the program cannot start is a plain ValueError here.
+        print(f"cogbaxter tr run: argument --task: {exc}", file=sys.stderr)
+        return USAGE
+    _print_run(tasks, run)
+    return 0 if len(run.done) == len(tasks) and not run.errors else 1
+
+
+def _print_run(tasks: list[LoopTask], run: TowerRun) -> None:
+    for task in tasks:
+        print(f"{task.name}: {task.call}")
+        for entry in run.timeline:
+            if entry.task == task.name:
+                actions = ", ".join(entry.actions) or "()"
+                print(f"  {entry.time:7.2f}  {' > '.join(entry.chain)}  [{actions}]")
+        when = run.done.get(task.name)
+        print(f"  goal reached at {when:.2f} s" if when is not None else "  goal not reached")
+    for problem in run.errors + run.violations:
+        print(f"problem: {problem}")
     piles = [f"{table}: {'/'.join(table_piles)}" for table, table_piles in run.piles.items()]
     print(
         f"{run.cycles} cycles, {run.time:.2f} simulated s; final piles (bottom first): "
         + "; ".join(piles)
     )
-    return 0 if len(run.done) == len(tasks) and not run.errors else 1
-
-
-def _print_run(
-    tasks: Sequence[LoopTask],
-    timeline: Sequence[TimelineEntry],
-    done: dict[str, float],
-    problems: Sequence[str],
-) -> None:
-    for task in tasks:
-        print(f"{task.name}: {task.call}")
-        for entry in timeline:
-            if entry.task == task.name:
-                actions = ", ".join(entry.actions) or "()"
-                print(f"  {entry.time:7.2f}  {' > '.join(entry.chain)}  [{actions}]")
-        when = done.get(task.name)
-        print(f"  goal reached at {when:.2f} s" if when is not None else "  goal not reached")
-    for problem in problems:
-        print(f"problem: {problem}")

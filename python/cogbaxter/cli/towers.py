@@ -4,22 +4,30 @@ The TR program (``two_arm_towers.qlg`` unless ``--program`` says otherwise) runs
 per tower; the blocks start scattered over the three tables, and a human moves blocks
 around for a while, sometimes helping, sometimes hindering. The scenario prints each task's
 rule-firing timeline (every change of its call chain, with the actions it sends) and a
-summary.
+summary. The run itself is :func:`cogbaxter.scenarios.symbolic_run.run_towers`.
 """
 
 from __future__ import annotations
 
 import argparse
 import random
+import sys
 from collections.abc import Sequence
-from pathlib import Path
 
-from cogbaxter.scenarios.symbolic_run import LoopTask, TowerRun, run_towers, tower_task
+from cogbaxter.cli import arguments
+from cogbaxter.cli.output import USAGE, interrupted
+from cogbaxter.scenarios.symbolic_run import (
+    TWO_ARM_TOWERS,
+    LoopTask,
+    TowerRun,
+    run_towers,
+    scattered_layout,
+    tower_task,
+)
 from cogbaxter.tr.program import load_file
-from cogbaxter.world.symbolic import HOME, TABLES, Event, Human, SymbolicWorld, WorldConfig
+from cogbaxter.world.symbolic import HOME, Event, Human, SymbolicWorld, WorldConfig
 
-PROGRAMS = Path(__file__).resolve().parent.parent / "tr" / "programs"
-DEFAULT_PROGRAM = PROGRAMS / "two_arm_towers.qlg"
+PROG = "cogbaxter run towers-symbolic"
 
 
 def parse_tower(text: str, index: int) -> LoopTask:
@@ -36,23 +44,10 @@ def parse_tower(text: str, index: int) -> LoopTask:
     return tower_task(f"t{index}", letters, HOME[arm], arm)
 
 
-def scattered_layout(blocks: Sequence[str], rng: random.Random) -> dict[str, list[list[str]]]:
-    """The blocks in random piles of up to three over the three tables."""
-    order = list(blocks)
-    rng.shuffle(order)
-    piles: dict[str, list[list[str]]] = {table: [] for table in TABLES}
-    for block in order:
-        table = rng.choice(TABLES)
-        if piles[table] and len(piles[table][-1]) < 3 and rng.random() < 0.5:
-            piles[table][-1].append(block)
-        else:
-            piles[table].append([block])
-    return {table: table_piles for table, table_piles in piles.items() if table_piles}
-
-
-def _parser() -> argparse.ArgumentParser:
+def parser() -> argparse.ArgumentParser:
+    """The scenario's options."""
     parser = argparse.ArgumentParser(
-        prog="cogbaxter run towers-symbolic",
+        prog=PROG,
         description="Two arms and a TR program build towers in the symbolic blocks world "
         "while a human helps and hinders.",
     )
@@ -68,38 +63,45 @@ def _parser() -> argparse.ArgumentParser:
         metavar="LETTERS",
         help="blocks that belong to no tower (default XY)",
     )
-    parser.add_argument("--seed", type=int, default=1, help="layout and human seed")
+    parser.add_argument("--seed", type=arguments.integer, default=1, help="layout and human seed")
     parser.add_argument(
-        "--rate", type=float, default=0.15, help="human interventions per second (default 0.15)"
+        "--rate",
+        type=arguments.non_negative_float,
+        default=0.15,
+        help="human interventions per second (default 0.15)",
     )
     parser.add_argument(
         "--interfere-until",
-        type=float,
+        type=arguments.non_negative_float,
         default=30.0,
         metavar="SECONDS",
         help="the human stops after this time (default 30)",
     )
     parser.add_argument(
         "--failure-rate",
-        type=float,
+        type=arguments.probability,
         default=0.05,
-        help="chance that an arm action fails (default 0.05)",
+        help="chance that an arm action fails, in [0, 1) (default 0.05)",
     )
-    parser.add_argument("--dt", type=float, default=0.25, help="cycle period, seconds")
-    parser.add_argument("--until", type=float, default=600.0, help="give up after (s)")
+    parser.add_argument(
+        "--dt", type=arguments.positive_float, default=0.25, help="cycle period, seconds"
+    )
+    parser.add_argument(
+        "--until", type=arguments.non_negative_float, default=600.0, help="give up after (s)"
+    )
     parser.add_argument(
         "--program",
-        type=Path,
-        default=DEFAULT_PROGRAM,
+        type=arguments.readable_file,
+        default=TWO_ARM_TOWERS,
         help="TR program with makeTower(arm, blocks, table)",
     )
     parser.add_argument("--quiet", action="store_true", help="print the summary only")
     return parser
 
 
-def main(argv: list[str]) -> int:
+def main(argv: Sequence[str]) -> int:
     """Runs the scenario; returns 0 when every tower was built."""
-    args = _parser().parse_args(argv)
+    args = parser().parse_args(argv)
     try:
         tasks = [
             parse_tower(text, i)
@@ -108,34 +110,55 @@ def main(argv: list[str]) -> int:
         blocks = [b for task in tasks if task.tower for b in task.tower[0]] + list(args.extra)
         if len(set(blocks)) != len(blocks) or not "".join(blocks).isalpha():
             raise ValueError("towers and --extra must use distinct capital letters")
-        config = WorldConfig(failure_rate=args.failure_rate)
+        if not "".join(blocks).isupper():
+            raise ValueError("towers and --extra must use capital letters")
     except ValueError as exc:
-        print(f"towers-symbolic: {exc}")
-        return 2
+        print(f"{PROG}: argument --tower/--extra: {exc}", file=sys.stderr)
+        return USAGE
     program = load_file(args.program)
-    rng = random.Random(args.seed)
-    world = SymbolicWorld(scattered_layout(blocks, rng), config, seed=args.seed)
+    world = SymbolicWorld(
+        scattered_layout(blocks, random.Random(args.seed)),
+        WorldConfig(failure_rate=args.failure_rate),
+        seed=args.seed,
+    )
     human = Human(
         rate=args.rate,
         until=args.interfere_until,
         seed=args.seed,
         goals=[task.tower for task in tasks if task.tower],
     )
-    initial = {
-        table: [" ".join(pile) for pile in piles]
-        for table, piles in scattered_layout(blocks, random.Random(args.seed)).items()
-    }
-    run = run_towers(
-        program, world, tasks, human=human, dt=args.dt, until=args.until, check_scheduling=True
-    )
     if not args.quiet:
+        initial = scattered_layout(blocks, random.Random(args.seed))
         print(
             f"program {args.program.name}; piles bottom-up: "
-            + "; ".join(f"{table}: {', '.join(piles)}" for table, piles in initial.items())
+            + "; ".join(
+                f"{table}: {', '.join(' '.join(pile) for pile in piles)}"
+                for table, piles in initial.items()
+            )
         )
+    run = TowerRun()
+    try:
+        run_towers(
+            program,
+            world,
+            tasks,
+            human=human,
+            dt=args.dt,
+            until=args.until,
+            check_scheduling=True,
+            result=run,
+        )
+    except KeyboardInterrupt:
+        _report(run, tasks, human, args.quiet)
+        return interrupted(f"the summary covers the {run.cycles} cycles completed")
+    _report(run, tasks, human, args.quiet)
+    return 0 if len(run.done) == len(tasks) and not run.errors and not run.violations else 1
+
+
+def _report(run: TowerRun, tasks: Sequence[LoopTask], human: Human, quiet: bool) -> None:
+    if not quiet:
         _print_timeline(run, tasks, human)
     _print_summary(run, tasks, human)
-    return 0 if len(run.done) == len(tasks) and not run.errors and not run.violations else 1
 
 
 def _events(run: TowerRun, human: Human) -> list[Event]:
@@ -152,7 +175,7 @@ def _print_timeline(run: TowerRun, tasks: Sequence[LoopTask], human: Human) -> N
                 actions = ", ".join(entry.actions) or "()"
                 print(f"  {entry.time:7.2f}  {' > '.join(entry.chain)}")
                 print(f"  {'':7}    actions: {actions}")
-    if (events := _events(run, human)):
+    if events := _events(run, human):
         print("\nhuman:")
         for event in events:
             onto = f" onto {event.onto}" if event.onto else ""
