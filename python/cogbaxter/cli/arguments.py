@@ -26,25 +26,17 @@ def _number(text: str) -> float:
     return value
 
 
-def finite_float(text: str) -> float:
-    """Any finite number (``nan`` and ``inf`` are refused)."""
-    return _number(text)
+def bounded_float(low: float, high: float) -> Callable[[str], float]:
+    """A number in [low, high] (a physical quantity with a sensible range)."""
 
+    def parse(text: str) -> float:
+        value = _number(text)
+        if not low <= value <= high:
+            raise Error(f"expected a number from {low:g} to {high:g}, got {text!r}")
+        return value
 
-def positive_float(text: str) -> float:
-    """A finite number above zero."""
-    value = _number(text)
-    if value <= 0:
-        raise Error(f"expected a number above 0, got {text!r}")
-    return value
-
-
-def non_negative_float(text: str) -> float:
-    """A finite number, zero or above."""
-    value = _number(text)
-    if value < 0:
-        raise Error(f"expected a number of at least 0, got {text!r}")
-    return value
+    parse.__name__ = "number"
+    return parse
 
 
 def probability(text: str) -> float:
@@ -62,9 +54,12 @@ def _integer(text: str) -> int:
         raise Error(f"expected a whole number, got {text!r}") from None
 
 
-def integer(text: str) -> int:
-    """Any whole number (a seed)."""
-    return _integer(text)
+def seed(text: str) -> int:
+    """A random seed: a whole number from 0 to 2**63 - 1."""
+    value = _integer(text)
+    if not 0 <= value < 2**63:
+        raise Error(f"expected a whole number from 0 to 2**63 - 1, got {text!r}")
+    return value
 
 
 def bounded_int(low: int, high: int) -> Callable[[str], int]:
@@ -87,10 +82,11 @@ def _writable_folder(path: Path) -> str | None:
         if probe.parent == probe:
             return f"{path}: no existing folder to create it in"
         probe = probe.parent
+    where = f"{path}: " if probe != path else ""
     if not probe.is_dir():
-        return f"{path}: {probe} is not a folder"
+        return f"{where}{probe} is not a folder"
     if not os.access(probe, os.W_OK | os.X_OK):
-        return f"{path}: {probe} is not writable"
+        return f"{where}{probe} is not writable"
     return None
 
 

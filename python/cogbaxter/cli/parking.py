@@ -25,19 +25,28 @@ def parser() -> argparse.ArgumentParser:
         description="The paper's running example: a car parks 0.2-0.3 m from a wall.",
     )
     parser.add_argument(
-        "--start", type=arguments.non_negative_float, default=0.8, help="true initial distance, m"
+        "--start",
+        type=arguments.bounded_float(0.0, 1000.0),
+        default=0.8,
+        help="true initial distance, m",
     )
     parser.add_argument(
         "--steps", type=arguments.bounded_int(1, 10**6), default=300, help="update cycles to run"
     )
     parser.add_argument(
-        "--seed", type=arguments.integer, default=0, help="seed of all sensor and motion noise"
+        "--seed", type=arguments.seed, default=0, help="seed of all sensor and motion noise"
     )
     parser.add_argument(
-        "--camera-std", type=arguments.positive_float, default=CarSensors.camera_std, metavar="M"
+        "--camera-std",
+        type=arguments.bounded_float(1e-6, 10.0),
+        default=CarSensors.camera_std,
+        metavar="M",
     )
     parser.add_argument(
-        "--laser-std", type=arguments.positive_float, default=CarSensors.laser_std, metavar="M"
+        "--laser-std",
+        type=arguments.bounded_float(1e-6, 10.0),
+        default=CarSensors.laser_std,
+        metavar="M",
     )
     parser.add_argument("--table", action="store_true", help="print every cycle")
     parser.add_argument(

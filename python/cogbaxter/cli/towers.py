@@ -15,11 +15,12 @@ import sys
 from collections.abc import Sequence
 
 from cogbaxter.cli import arguments
-from cogbaxter.cli.output import USAGE, interrupted
+from cogbaxter.cli.output import FAILED, USAGE, interrupted
 from cogbaxter.scenarios.symbolic_run import (
     TWO_ARM_TOWERS,
     LoopTask,
     TowerRun,
+    check_tasks,
     run_towers,
     scattered_layout,
     tower_task,
@@ -63,16 +64,16 @@ def parser() -> argparse.ArgumentParser:
         metavar="LETTERS",
         help="blocks that belong to no tower (default XY)",
     )
-    parser.add_argument("--seed", type=arguments.integer, default=1, help="layout and human seed")
+    parser.add_argument("--seed", type=arguments.seed, default=1, help="layout and human seed")
     parser.add_argument(
         "--rate",
-        type=arguments.non_negative_float,
+        type=arguments.bounded_float(0.0, 100.0),
         default=0.15,
         help="human interventions per second (default 0.15)",
     )
     parser.add_argument(
         "--interfere-until",
-        type=arguments.non_negative_float,
+        type=arguments.bounded_float(0.0, 86400.0),
         default=30.0,
         metavar="SECONDS",
         help="the human stops after this time (default 30)",
@@ -84,10 +85,16 @@ def parser() -> argparse.ArgumentParser:
         help="chance that an arm action fails, in [0, 1) (default 0.05)",
     )
     parser.add_argument(
-        "--dt", type=arguments.positive_float, default=0.25, help="cycle period, seconds"
+        "--dt",
+        type=arguments.bounded_float(0.001, 60.0),
+        default=0.25,
+        help="cycle period, seconds",
     )
     parser.add_argument(
-        "--until", type=arguments.non_negative_float, default=600.0, help="give up after (s)"
+        "--until",
+        type=arguments.bounded_float(0.0, 86400.0),
+        default=600.0,
+        help="give up after (s)",
     )
     parser.add_argument(
         "--program",
@@ -116,6 +123,11 @@ def main(argv: Sequence[str]) -> int:
         print(f"{PROG}: argument --tower/--extra: {exc}", file=sys.stderr)
         return USAGE
     program = load_file(args.program)
+    try:
+        check_tasks(program, tasks)
+    except ValueError as exc:
+        print(f"{PROG}: {args.program}: {exc}", file=sys.stderr)
+        return FAILED
     world = SymbolicWorld(
         scattered_layout(blocks, random.Random(args.seed)),
         WorldConfig(failure_rate=args.failure_rate),

@@ -15,8 +15,14 @@ import sys
 
 from cogbaxter.cli import arguments
 from cogbaxter.cli.output import USAGE, interrupted
-from cogbaxter.errors import CogbaxterError, read_source
-from cogbaxter.scenarios.symbolic_run import LoopTask, TowerRun, run_towers, scattered_layout
+from cogbaxter.errors import read_source
+from cogbaxter.scenarios.symbolic_run import (
+    LoopTask,
+    TowerRun,
+    check_tasks,
+    run_towers,
+    scattered_layout,
+)
 from cogbaxter.tr.naming import atom_to_name
 from cogbaxter.tr.program import ProgramError, check_text, load_file
 from cogbaxter.world.symbolic import TABLES, Human, SymbolicWorld, WorldConfig
@@ -61,19 +67,24 @@ def add_parser(commands: argparse._SubParsersAction) -> None:  # type: ignore[ty
         "'left_table:AB/C;shared_table:D' (default: the blocks named in "
         "the tasks, scattered at random)",
     )
-    run.add_argument("--seed", type=arguments.integer, default=0, help="layout and human seed")
+    run.add_argument("--seed", type=arguments.seed, default=0, help="layout and human seed")
     run.add_argument(
         "--rate",
-        type=arguments.non_negative_float,
+        type=arguments.bounded_float(0.0, 100.0),
         default=0.0,
         help="human interventions per second",
     )
     run.add_argument(
-        "--interfere-until", type=arguments.non_negative_float, default=30.0, metavar="SECONDS"
+        "--interfere-until",
+        type=arguments.bounded_float(0.0, 86400.0),
+        default=30.0,
+        metavar="SECONDS",
     )
-    run.add_argument("--dt", type=arguments.positive_float, default=0.25, help="cycle period, s")
     run.add_argument(
-        "--until", type=arguments.non_negative_float, default=300.0, help="stop after (s)"
+        "--dt", type=arguments.bounded_float(0.001, 60.0), default=0.25, help="cycle period, s"
+    )
+    run.add_argument(
+        "--until", type=arguments.bounded_float(0.0, 86400.0), default=300.0, help="stop after (s)"
     )
     run.add_argument("--skip-unsupported", action="store_true")
     run.set_defaults(handler=run_command)
@@ -132,6 +143,11 @@ def run_command(args: argparse.Namespace) -> int:
     """``tr run``: runs the tasks in the symbolic world and prints what happened."""
     program = load_file(args.program, args.skip_unsupported)
     tasks = [LoopTask(f"task{i}", call) for i, call in enumerate(args.task, start=1)]
+    try:
+        check_tasks(program, tasks)
+    except ValueError as exc:
+        print(f"cogbaxter tr run: argument --task: {exc}", file=sys.stderr)
+        return USAGE
     rng = random.Random(args.seed)
     if args.layout:
         layout = args.layout
@@ -157,12 +173,6 @@ def run_command(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         _print_run(tasks, run)
         return interrupted(f"{run.cycles} cycles completed")
-    except ValueError as exc:
-        if isinstance(exc, CogbaxterError):
-            raise
-        # Only a task the program cannot start is a plain ValueError here.
-        print(f"cogbaxter tr run: argument --task: {exc}", file=sys.stderr)
-        return USAGE
     _print_run(tasks, run)
     return 0 if len(run.done) == len(tasks) and not run.errors else 1
 

@@ -50,9 +50,9 @@ def parser() -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--seconds",
-        type=arguments.positive_float,
+        type=arguments.bounded_float(0.001, 3600.0),
         default=3.0,
-        help="simulated time (default 3)",
+        help="simulated seconds, up to an hour (default 3)",
     )
     parser.add_argument(
         "--visit",

@@ -20,6 +20,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from cogbaxter.errors import SourceError
 from cogbaxter.hierarchy import (
     ActiveHierarchy,
     CognitiveHierarchy,
@@ -167,6 +168,23 @@ def scheduling_violations(
     return found
 
 
+def check_tasks(program: Program, tasks: Sequence[LoopTask]) -> None:
+    """Checks that ``program`` can start every task, before anything runs.
+
+    Raises:
+        ValueError: naming the first task's call that is not a startable procedure call with
+            arguments of the declared types (or does not parse).
+    """
+    agent = Agent(program)
+    for task in tasks:
+        try:
+            agent.start_task(task.call)
+        except SourceError as exc:
+            raise ValueError(f"{task.call!r}: {exc.message}") from exc
+        except ValueError as exc:
+            raise ValueError(f"{task.call!r}: {exc}") from exc
+
+
 def tower_hierarchy(
     program: Program, environment: SymbolicEnvironment, tasks: Sequence[LoopTask]
 ) -> CognitiveHierarchy:
@@ -302,8 +320,10 @@ def run_towers(
         ``result``.
 
     Raises:
-        ValueError: for bad tasks or a ``dt`` that is not positive and finite.
+        ValueError: for bad tasks (see :func:`check_tasks`) or a ``dt`` that is not positive
+            and finite.
     """
+    check_tasks(program, tasks)
     environment = SymbolicEnvironment(world, human, dt)
     x = ActiveHierarchy.initial(tower_hierarchy(program, environment, tasks))
     result = TowerRun() if result is None else result

@@ -58,7 +58,11 @@ def select_policy(task_parameters: frozenset[str]) -> Policy:
     raise LanguageError(f"N₁: λ₁ is undefined for {sorted(task_parameters)}")
 
 
-def estimator_node(initial: Gaussian, growth: float) -> CognitiveNode:
+ESTIMATOR = "estimator"
+"""N₁'s name in the parking hierarchy."""
+
+
+def estimator_node(initial: Gaussian, growth: float, name: str = ESTIMATOR) -> CognitiveNode:
     """N₁ with initial belief ``initial`` and σ growing by ``growth`` per step.
 
     The action update is the paper's γ₁({δ}, ⟨x, σ⟩) = ⟨x + δ, σ + v⟩ with v = ``growth``,
@@ -70,7 +74,7 @@ def estimator_node(initial: Gaussian, growth: float) -> CognitiveNode:
         return Gaussian(max(belief.mean + delta, 0.0), belief.std + growth)
 
     return CognitiveNode(
-        name="estimator",
+        name=name,
         language=CognitiveLanguage(
             belief_states=E,
             actions=FiniteSet(MOVES),

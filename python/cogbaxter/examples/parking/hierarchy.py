@@ -10,7 +10,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from cogbaxter.examples.parking import estimator, symbolic
-from cogbaxter.examples.parking.world import CarSensors, CarState, Gaussian, car_node, sense
+from cogbaxter.examples.parking.estimator import ESTIMATOR, estimator_node
+from cogbaxter.examples.parking.symbolic import SYMBOLIC, symbolic_node
+from cogbaxter.examples.parking.world import (
+    WORLD,
+    CarSensors,
+    CarState,
+    Gaussian,
+    car_node,
+    sense,
+)
 from cogbaxter.hierarchy import CognitiveHierarchy, Connection, LanguageError
 
 TARGET = (0.2, 0.3)
@@ -73,10 +82,10 @@ def parking_hierarchy(settings: ParkingSettings) -> CognitiveHierarchy:
 
     world = car_node(sensors, settings.start)
     return CognitiveHierarchy(
-        [world, estimator.estimator_node(initial, settings.growth), symbolic.symbolic_node()],
+        [world, estimator_node(initial, settings.growth), symbolic_node()],
         world,
         [
-            Connection("world", "estimator", phi_01, frozenset),  # ψ₁₀: {δ} ↦ {δ}
-            Connection("estimator", "symbolic", phi_12, psi_21),
+            Connection(WORLD, ESTIMATOR, phi_01, frozenset),  # ψ₁₀: {δ} ↦ {δ}
+            Connection(ESTIMATOR, SYMBOLIC, phi_12, psi_21),
         ],
     )

@@ -29,10 +29,14 @@ _RESPONSE = {
 PI_2 = Policy("π₂⁰", _RESPONSE.__getitem__)
 
 
-def symbolic_node() -> CognitiveNode:
+SYMBOLIC = "symbolic"
+"""N₂'s name in the parking hierarchy."""
+
+
+def symbolic_node(name: str = SYMBOLIC) -> CognitiveNode:
     """N₂, starting on_target."""
     return CognitiveNode(
-        name="symbolic",
+        name=name,
         language=CognitiveLanguage(
             belief_states=FiniteSet(STATES),
             actions=FiniteSet({FORWARDS, BACKWARDS}),

@@ -91,7 +91,11 @@ def move(sensors: CarSensors, delta: float, state: CarState) -> CarState:
     return CarState(max(position, 0.0), state.step + 1)
 
 
-def car_node(sensors: CarSensors, start: float) -> CognitiveNode:
+WORLD = "world"
+"""N₀'s name in the parking hierarchy."""
+
+
+def car_node(sensors: CarSensors, start: float, name: str = WORLD) -> CognitiveNode:
     """N₀ as a cognitive node.
 
     Its task parameters are the actuator settings; λ₀ selects the policy that applies the one
@@ -112,7 +116,7 @@ def car_node(sensors: CarSensors, start: float) -> CognitiveNode:
         return move(sensors, delta, state)
 
     return CognitiveNode(
-        name="world",
+        name=name,
         language=CognitiveLanguage(
             belief_states=OfType(CarState),
             actions=FiniteSet(MOVES),
