@@ -139,17 +139,10 @@ def main(argv: Sequence[str]) -> int:
         seed=args.seed,
         goals=[task.tower for task in tasks if task.tower],
     )
-    if not args.quiet:
-        initial = scattered_layout(blocks, random.Random(args.seed))
-        print(
-            f"program {args.program.name}; piles bottom-up: "
-            + "; ".join(
-                f"{table}: {', '.join(' '.join(pile) for pile in piles)}"
-                for table, piles in initial.items()
-            )
-        )
     run = TowerRun()
     try:
+        if not args.quiet:
+            _print_layout(args.program.name, scattered_layout(blocks, random.Random(args.seed)))
         run_towers(
             program,
             world,
@@ -165,6 +158,14 @@ def main(argv: Sequence[str]) -> int:
         return interrupted(f"the summary covers the {run.cycles} cycles completed")
     _report(run, tasks, human, args.quiet)
     return 0 if len(run.done) == len(tasks) and not run.errors and not run.violations else 1
+
+
+def _print_layout(program: str, layout: dict[str, list[list[str]]]) -> None:
+    piles = (
+        f"{table}: {', '.join(' '.join(pile) for pile in table_piles)}"
+        for table, table_piles in layout.items()
+    )
+    print(f"program {program}; piles bottom-up: " + "; ".join(piles))
 
 
 def _report(run: TowerRun, tasks: Sequence[LoopTask], human: Human, quiet: bool) -> None:
