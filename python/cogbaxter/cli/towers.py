@@ -16,6 +16,7 @@ from collections.abc import Sequence
 
 from cogbaxter.cli import arguments
 from cogbaxter.cli.output import FAILED, USAGE, interrupted
+from cogbaxter.cli.symbolic_options import add_run_options
 from cogbaxter.scenarios.symbolic_run import (
     TWO_ARM_TOWERS,
     LoopTask,
@@ -64,37 +65,12 @@ def parser() -> argparse.ArgumentParser:
         metavar="LETTERS",
         help="blocks that belong to no tower (default XY)",
     )
-    parser.add_argument("--seed", type=arguments.seed, default=1, help="layout and human seed")
-    parser.add_argument(
-        "--rate",
-        type=arguments.bounded_float(0.0, 100.0),
-        default=0.15,
-        help="human interventions per second (default 0.15)",
-    )
-    parser.add_argument(
-        "--interfere-until",
-        type=arguments.bounded_float(0.0, 86400.0),
-        default=30.0,
-        metavar="SECONDS",
-        help="the human stops after this time (default 30)",
-    )
+    add_run_options(parser, seed=1, rate=0.15, until=600.0)
     parser.add_argument(
         "--failure-rate",
         type=arguments.probability,
         default=0.05,
         help="chance that an arm action fails, in [0, 1) (default 0.05)",
-    )
-    parser.add_argument(
-        "--dt",
-        type=arguments.bounded_float(0.001, 60.0),
-        default=0.25,
-        help="cycle period, seconds",
-    )
-    parser.add_argument(
-        "--until",
-        type=arguments.bounded_float(0.0, 86400.0),
-        default=600.0,
-        help="give up after (s)",
     )
     parser.add_argument(
         "--program",

@@ -15,6 +15,7 @@ import sys
 
 from cogbaxter.cli import arguments
 from cogbaxter.cli.output import USAGE, interrupted
+from cogbaxter.cli.symbolic_options import add_run_options
 from cogbaxter.errors import read_source
 from cogbaxter.scenarios.symbolic_run import (
     LoopTask,
@@ -67,25 +68,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:  # type: ignore[ty
         "'left_table:AB/C;shared_table:D' (default: the blocks named in "
         "the tasks, scattered at random)",
     )
-    run.add_argument("--seed", type=arguments.seed, default=0, help="layout and human seed")
-    run.add_argument(
-        "--rate",
-        type=arguments.bounded_float(0.0, 100.0),
-        default=0.0,
-        help="human interventions per second",
-    )
-    run.add_argument(
-        "--interfere-until",
-        type=arguments.bounded_float(0.0, 86400.0),
-        default=30.0,
-        metavar="SECONDS",
-    )
-    run.add_argument(
-        "--dt", type=arguments.bounded_float(0.001, 60.0), default=0.25, help="cycle period, s"
-    )
-    run.add_argument(
-        "--until", type=arguments.bounded_float(0.0, 86400.0), default=300.0, help="stop after (s)"
-    )
+    add_run_options(run, seed=0, rate=0.0, until=300.0)
     run.add_argument("--skip-unsupported", action="store_true")
     run.set_defaults(handler=run_command)
 

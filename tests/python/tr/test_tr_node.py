@@ -1,5 +1,6 @@
 """The TR node in a cognitive hierarchy: world (N0) -> TR node -> a node that asks for towers."""
 
+import functools
 from pathlib import Path
 
 import pytest
@@ -10,15 +11,22 @@ from cogbaxter.hierarchy import (
     CognitiveNode,
     Connection,
     LanguageError,
-    OfType,
     Policy,
-    PolicyFamily,
     run,
     update,
 )
 from cogbaxter.tr import load_file
-from cogbaxter.tr.node import RunningTasks, TaskRequest, TRBelief, robotic_actions, tr_node
+from cogbaxter.tr.node import (
+    PerceptFilter,
+    RunningTasks,
+    TaskRequest,
+    TRBelief,
+    robotic_actions,
+    tr_node,
+)
 from cogbaxter.world.symbolic import SymbolicWorld
+from cogbaxter.world.symbolic_node import SymbolicEnvironment, symbolic_world_node
+from cogbaxter.world.symbolic_node import percepts as symbolic_percepts
 
 PROGRAM = Path(__file__).resolve().parents[3] / "python/cogbaxter/tr/programs/two_arm_towers.qlg"
 BLOCKS = ("A", "B", "C")
@@ -29,22 +37,8 @@ T2 = TaskRequest("t2", "makeTower(right, [c], right_table)")
 
 
 def world_node(world):
-    """N0: its belief is the world; π_c passes on the commands c it is tasked with."""
-    do = PolicyFamily("do", lambda commands, w: commands, OfType(frozenset))
-
-    def step(actions, w):
-        w.step(DT, actions)
-        return w
-
-    return CognitiveNode(
-        name="world",
-        initial_belief=world,
-        initial_policy=do(frozenset()),
-        policies=do,
-        select_policy=lambda t: do(frozenset(t)),
-        observation_update=lambda o, w: w,
-        action_update=step,
-    )
+    """N0: the symbolic world, stepped DT seconds per update."""
+    return symbolic_world_node(SymbolicEnvironment(world, dt=DT))
 
 
 def user_node(schedule):
@@ -71,8 +65,13 @@ def user_node(schedule):
     )
 
 
-def percepts(world):
-    return frozenset(fact for fact in world.percepts() if fact[0] != "over_home")
+@functools.cache
+def declared():
+    return PerceptFilter(load_file(PROGRAM))
+
+
+def percepts(environment):
+    return declared()(symbolic_percepts(environment))
 
 
 def hierarchy(world, schedule):

@@ -1,0 +1,45 @@
+"""The options of a symbolic tower run, shared by ``run towers-symbolic`` and ``tr run``."""
+
+from __future__ import annotations
+
+import argparse
+
+from cogbaxter.cli import arguments
+
+LONGEST = 86400.0
+"""The longest run and interference the options accept: a simulated day, in seconds."""
+
+
+def add_run_options(
+    parser: argparse.ArgumentParser, *, seed: int, rate: float, until: float
+) -> None:
+    """Adds ``--seed``, ``--rate``, ``--interfere-until``, ``--dt`` and ``--until`` with the
+    given defaults (30 s of interference and 0.25 s cycles for both commands)."""
+    parser.add_argument(
+        "--seed", type=arguments.seed, default=seed, help=f"layout and human seed (default {seed})"
+    )
+    parser.add_argument(
+        "--rate",
+        type=arguments.bounded_float(0.0, 100.0),
+        default=rate,
+        help=f"human interventions per second, up to 100 (default {rate:g})",
+    )
+    parser.add_argument(
+        "--interfere-until",
+        type=arguments.bounded_float(0.0, LONGEST),
+        default=30.0,
+        metavar="SECONDS",
+        help="the human stops after this time (default 30)",
+    )
+    parser.add_argument(
+        "--dt",
+        type=arguments.bounded_float(0.001, 60.0),
+        default=0.25,
+        help="cycle period, 0.001 to 60 seconds (default 0.25)",
+    )
+    parser.add_argument(
+        "--until",
+        type=arguments.bounded_float(0.0, LONGEST),
+        default=until,
+        help=f"give up after this many simulated seconds (default {until:g})",
+    )
