@@ -136,12 +136,12 @@ class PerceptFilter:
 
     def accepts(self, value: object) -> bool:
         """Whether ``value`` is a fact of a declared percept, with string arguments."""
+        # Checked for every percept of every cycle: exact types first, the lookup last.
         return (
-            isinstance(value, tuple)
+            type(value) is tuple
             and len(value) >= 1
-            and isinstance(value[0], str)
+            and all(type(part) is str for part in value)
             and (value[0], len(value) - 1) in self.declared
-            and all(isinstance(arg, str) for arg in value[1:])
         )
 
     def __call__(self, facts: Iterable[Fact]) -> frozenset[Fact]:
