@@ -357,7 +357,7 @@ def layout_figure(out: Path) -> None:
         0.1,
         7.95,
         "Every part may raise the root error type (errors.py), left out here. "
-        "Data: urdf/baxter.urdf, tr/programs/*.qlg, scenarios/worlds/*.toml.",
+        "Data: cogbaxter/data/ (worlds/*.toml, programs/*.qlg, baxter.urdf -> urdf/).",
         fontsize=9,
         va="top",
     )

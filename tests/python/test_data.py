@@ -54,3 +54,11 @@ def test_the_urdf_is_the_source_trees_one_copy():
     assert link.is_symlink()
     assert link.resolve() == source.resolve()
     assert data.urdf_path().read_bytes() == source.read_bytes()
+
+
+def test_the_data_example_finds_every_kind_of_file(run_example):
+    out = run_example("data.py").output.splitlines()
+    assert "paper" in out[0]
+    assert out[1] == "paper.toml"
+    assert "two_arm_towers" in out[2]
+    assert out[3] == "baxter.urdf"

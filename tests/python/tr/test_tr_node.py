@@ -1,25 +1,34 @@
 """The TR node in a cognitive hierarchy: world (N0) -> TR node -> a node that asks for towers."""
 
+import functools
+from pathlib import Path
+
 import pytest
 
-from cogbaxter.data import program_path
 from cogbaxter.hierarchy import (
     ActiveHierarchy,
     CognitiveHierarchy,
     CognitiveNode,
     Connection,
     LanguageError,
-    OfType,
     Policy,
-    PolicyFamily,
     run,
     update,
 )
 from cogbaxter.symbolic_world import SymbolicWorld
+from cogbaxter.symbolic_world.node import SymbolicEnvironment, symbolic_world_node
+from cogbaxter.symbolic_world.node import percepts as symbolic_percepts
 from cogbaxter.tr import load_file
-from cogbaxter.tr.node import RunningTasks, TaskRequest, TRBelief, robotic_actions, tr_node
+from cogbaxter.tr.node import (
+    PerceptFilter,
+    RunningTasks,
+    TaskRequest,
+    TRBelief,
+    robotic_actions,
+    tr_node,
+)
 
-PROGRAM = program_path("two_arm_towers")
+PROGRAM = Path(__file__).resolve().parents[3] / "python/cogbaxter/data/programs/two_arm_towers.qlg"
 BLOCKS = ("A", "B", "C")
 TABLES = {"left": ("left_table", "shared_table"), "right": ("right_table", "shared_table")}
 DT = 0.25
@@ -28,22 +37,8 @@ T2 = TaskRequest("t2", "makeTower(right, [c], right_table)")
 
 
 def world_node(world):
-    """N0: its belief is the world; π_c passes on the commands c it is tasked with."""
-    do = PolicyFamily("do", lambda commands, w: commands, OfType(frozenset))
-
-    def step(actions, w):
-        w.step(DT, actions)
-        return w
-
-    return CognitiveNode(
-        name="world",
-        initial_belief=world,
-        initial_policy=do(frozenset()),
-        policies=do,
-        select_policy=lambda t: do(frozenset(t)),
-        observation_update=lambda o, w: w,
-        action_update=step,
-    )
+    """N0: the symbolic world, stepped DT seconds per update."""
+    return symbolic_world_node(SymbolicEnvironment(world, dt=DT))
 
 
 def user_node(schedule):
@@ -70,8 +65,13 @@ def user_node(schedule):
     )
 
 
-def percepts(world):
-    return frozenset(fact for fact in world.percepts() if fact[0] != "over_home")
+@functools.cache
+def declared():
+    return PerceptFilter(load_file(PROGRAM))
+
+
+def percepts(environment):
+    return declared()(symbolic_percepts(environment))
 
 
 def hierarchy(world, schedule):
