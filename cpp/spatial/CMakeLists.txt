@@ -7,7 +7,8 @@ add_library(cogbaxter_spatial STATIC
   pose.cc
   queries.cc
   scene.cc
-  specs.cc)
+  specs.cc
+  state.cc)
 target_include_directories(cogbaxter_spatial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cogbaxter_spatial
   PUBLIC Eigen3::Eigen cogbaxter_common cogbaxter::bullet cogbaxter_kinematics

@@ -227,6 +227,52 @@ void Scene::Impl::teleport(btRigidBody& rb, const Eigen::Isometry3d& X_WorldBody
   world->updateSingleAabb(&rb);
 }
 
+Body& Scene::Impl::insert_table(const std::string& id, const Eigen::Isometry3d& X_WorldTable,
+                                const TableSpec& spec) {
+  auto body = std::make_unique<Body>();
+  body->id = id;
+  body->role = Role::kTable;
+  body->kind = BodyKind::kTable;
+  body->size = spec.size;
+  body->color = spec.color;
+  body->shape = std::make_unique<btBoxShape>(to_bullet(Eigen::Vector3d(spec.size / 2)));
+  btRigidBody& rb = make_rigid_body(*body, 0, X_WorldTable, spec.friction);
+  world->addRigidBody(&rb, kTableGroup, kTableMask);
+  return insert(std::move(body));
+}
+
+Body& Scene::Impl::insert_block(const std::string& id, const Eigen::Isometry3d& X_WorldBlock,
+                                const BlockSpec& spec, const Glyphs& glyphs) {
+  auto body = std::make_unique<Body>();
+  body->id = id;
+  body->role = Role::kBlock;
+  body->kind = BodyKind::kBlock;
+  body->size = Eigen::Vector3d::Constant(spec.size);
+  body->color = spec.color;
+  body->glyphs = glyphs;
+  body->shape = std::make_unique<btBoxShape>(to_bullet(Eigen::Vector3d(body->size / 2)));
+  btRigidBody& rb =
+      make_rigid_body(*body, static_cast<btScalar>(spec.mass), X_WorldBlock, spec.friction);
+  rb.setSleepingThresholds(static_cast<btScalar>(config.sleep_linear_velocity),
+                           static_cast<btScalar>(config.sleep_angular_velocity));
+  enable_sleep(rb);
+  world->addRigidBody(&rb, kBlockGroup, kBlockMask);
+  return insert(std::move(body));
+}
+
+void Scene::Impl::erase(Body& body) {
+  for (auto& gripper : grippers) {
+    if (gripper->held == &body) release(*gripper);
+  }
+  wake_around(*body.body);
+  world->removeRigidBody(body.body.get());
+  robot_bodies.erase(std::remove(robot_bodies.begin(), robot_bodies.end(), &body),
+                     robot_bodies.end());
+  by_id.erase(body.id);
+  bodies.erase(std::find_if(bodies.begin(), bodies.end(),
+                            [&](const auto& b) { return b.get() == &body; }));
+}
+
 // ---- stepping -----------------------------------------------------------------------------
 
 void Scene::Impl::step(int substeps) {
@@ -300,16 +346,7 @@ void Scene::add_table(const std::string& id, const Eigen::Matrix4d& X_WorldTable
   const Eigen::Isometry3d X = checked_pose(X_WorldTable, "add_table: X_WorldTable");
   spec.validate();
   impl_->require_free(id);
-  auto body = std::make_unique<Body>();
-  body->id = id;
-  body->role = Role::kTable;
-  body->kind = BodyKind::kTable;
-  body->size = spec.size;
-  body->color = spec.color;
-  body->shape = std::make_unique<btBoxShape>(to_bullet(Eigen::Vector3d(spec.size / 2)));
-  btRigidBody& rb = impl_->make_rigid_body(*body, 0, X, spec.friction);
-  impl_->world->addRigidBody(&rb, kTableGroup, kTableMask);
-  impl_->insert(std::move(body));
+  impl_->insert_table(id, X, spec);
 }
 
 void Scene::add_block(const std::string& id, const Eigen::Matrix4d& X_WorldBlock,
@@ -319,25 +356,13 @@ void Scene::add_block(const std::string& id, const Eigen::Matrix4d& X_WorldBlock
   const Eigen::Isometry3d X = checked_pose(X_WorldBlock, "add_block: X_WorldBlock");
   spec.validate();
   impl_->require_free(id);
-  auto body = std::make_unique<Body>();
-  body->id = id;
-  body->role = Role::kBlock;
-  body->kind = BodyKind::kBlock;
-  body->size = Eigen::Vector3d::Constant(spec.size);
-  body->color = spec.color;
+  Glyphs glyphs{};
   if (spec.glyphs) {
-    body->glyphs = *spec.glyphs;
+    glyphs = *spec.glyphs;
   } else {
-    body->glyphs.fill(single_code_point(id));
+    glyphs.fill(single_code_point(id));
   }
-  body->shape = std::make_unique<btBoxShape>(to_bullet(Eigen::Vector3d(body->size / 2)));
-  btRigidBody& rb =
-      impl_->make_rigid_body(*body, static_cast<btScalar>(spec.mass), X, spec.friction);
-  rb.setSleepingThresholds(static_cast<btScalar>(impl_->config.sleep_linear_velocity),
-                           static_cast<btScalar>(impl_->config.sleep_angular_velocity));
-  impl_->enable_sleep(rb);
-  impl_->world->addRigidBody(&rb, kBlockGroup, kBlockMask);
-  impl_->insert(std::move(body));
+  impl_->insert_block(id, X, spec, glyphs);
 }
 
 void Scene::move_block(const std::string& id, const Eigen::Matrix4d& X_WorldBlock) {
@@ -361,17 +386,7 @@ void Scene::remove(const std::string& id) {
     throw Error("spatial scene: '" + id + "' is part of the " + body.gripper->arm +
                 " gripper and cannot be removed on its own");
   }
-  for (auto& gripper : impl_->grippers) {
-    if (gripper->held == &body) impl_->release(*gripper);
-  }
-  impl_->wake_around(*body.body);
-  impl_->world->removeRigidBody(body.body.get());
-  auto& robots = impl_->robot_bodies;
-  robots.erase(std::remove(robots.begin(), robots.end(), &body), robots.end());
-  impl_->by_id.erase(id);
-  auto& bodies = impl_->bodies;
-  bodies.erase(std::find_if(bodies.begin(), bodies.end(),
-                            [&](const auto& b) { return b.get() == &body; }));
+  impl_->erase(body);
 }
 
 void Scene::add_robot_body(const std::string& id, const Eigen::Matrix4d& X_WorldBody,

@@ -35,6 +35,7 @@
 #include "spatial/box_scene.h"
 #include "spatial/camera.h"
 #include "spatial/gripper.h"
+#include "spatial/state.h"
 
 namespace cogbaxter::spatial {
 
@@ -260,6 +261,15 @@ class Scene {
 
   /// Every body's pose and shape as boxes, for the renderer.
   BoxScene snapshot() const;
+
+  /// The scene's mutable state as a value (defined in state.cc; see state.h).
+  SceneState save_state() const;
+  /// Puts the scene back into `state`: blocks it lacks are added, blocks it does not hold are
+  /// removed, and every block, robot body and gripper takes its saved pose, velocities,
+  /// sleeping state, travel and grip. Contact caches of dynamic bodies are dropped.
+  /// @throws cogbaxter::Error if the scene lacks a robot body or gripper of the state, or has
+  ///   one the state lacks (nothing is changed).
+  void restore_state(const SceneState& state);
 
  private:
   struct Impl;

@@ -142,6 +142,14 @@ struct Scene::Impl {
   void enable_sleep(btRigidBody& rb) const;
   void wake_around(const btCollisionObject& object);
   void teleport(btRigidBody& rb, const Eigen::Isometry3d& X_WorldBody);
+  /// Adds a table body (arguments already checked).
+  Body& insert_table(const std::string& id, const Eigen::Isometry3d& X_WorldTable,
+                     const TableSpec& spec);
+  /// Adds a block body (arguments already checked).
+  Body& insert_block(const std::string& id, const Eigen::Isometry3d& X_WorldBlock,
+                     const BlockSpec& spec, const Glyphs& glyphs);
+  /// Takes a table, block or robot body out of the world and destroys it.
+  void erase(Body& body);
 
   // Grippers.
   struct GripperContacts {

@@ -616,7 +616,24 @@ void bind_scene(py::module_& m) {
           "down) sees each (N,3) point: on the image and nothing nearer on the line of sight "
           "(bodies in `ignore` aside). A point on a surface facing the camera is visible; to "
           "ask about a body's centre, ignore that body.")
-      .def("snapshot", &Scene::snapshot, "every body as a box, for the renderer (a BoxScene)");
+      .def("snapshot", &Scene::snapshot, "every body as a box, for the renderer (a BoxScene)")
+      .def("save_state", &Scene::save_state,
+           "the scene's mutable state as an immutable SceneState value (see state.h)")
+      .def("restore_state", &Scene::restore_state, py::arg("state"),
+           "Puts the scene back into a saved SceneState: blocks added or removed to match, "
+           "poses, velocities, sleeping, fingers and grips restored, contact caches dropped.");
+}
+
+void bind_state(py::module_& m) {
+  py::class_<SceneState>(m, "SceneState",
+                         "A scene's mutable state as an immutable value (Scene.save_state).")
+      .def_property_readonly("time", &SceneState::time, "simulated time when saved (s)")
+      .def("block_ids", &SceneState::block_ids, "the ids of the blocks it holds")
+      .def("__len__", &SceneState::block_count)
+      .def("__repr__", [](const SceneState& s) {
+        return "SceneState(time=" + std::to_string(s.time()) + ", " +
+               std::to_string(s.block_count()) + " blocks)";
+      });
 }
 
 }  // namespace
@@ -627,6 +644,7 @@ void register_spatial(py::module_ m) {
   bind_enums(m);
   bind_settings(m);
   bind_results(m);
+  bind_state(m);
   bind_scene(m);
   bind_arm_bodies(m);
 }
