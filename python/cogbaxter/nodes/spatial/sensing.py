@@ -1,0 +1,420 @@
+"""The Spatial node's observation update τ: controller reports in, a new scene belief out.
+
+One update, for the reports of both controllers:
+
+1. **Arms.** Each report's camera pose, fingertip pose, gripper state and goal status replace
+   the arm's. The arm's hand box (see :mod:`~cogbaxter.nodes.spatial.mind_scene`) moves to the
+   reported fingertip. A gripper that starts HOLDING takes the block its Pick goal named (else
+   the believed block nearest the fingertips): the block leaves the physics and follows the
+   fingertip at the offset it had when grasped. A gripper that stops HOLDING lets its block go
+   where the fingertips are: it falls and settles by physics (onto a stack, if released a
+   little above one).
+2. **Sightings.** Each reported block is matched by letter (an unknown symbol by position, or
+   else given a generated id ``u<n>``). One the scene lacks is **created** at the reported
+   place; one far from its believed place is **moved** there (beyond ``move_threshold`` for
+   the camera that last placed it, ``cross_camera_threshold`` for the other: the two cameras'
+   calibration errors differ, so they never take turns). Created and moved blocks are dropped
+   just above the support found under them; a reported block with a gap under it that a whole
+   number of blocks explains gets **hidden** inferred blocks (``h<n>``) under it, any other gap
+   a static **pin**, so that it does not fall in the mind's eye.
+3. **Deletions.** For each camera with a frame, every believed block it did not report is
+   checked with the scene's visibility query from the reported camera pose: five points of
+   the block's top face must all be visible (in the frustum, nothing in the way: other blocks,
+   either hand). A block so expected but unreported for ``delete_after`` seconds is deleted.
+   Blocks out of view or hidden (under or behind others) are kept: object permanence. A frame
+   in which a camera reports nothing while it should see two or more blocks is taken as a
+   blinded frame (a hand over the lens, the lights out), not as evidence.
+4. **Physics** runs for one cycle.
+5. **Abstraction** (:mod:`~cogbaxter.nodes.spatial.abstraction`) of the new poses.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from types import MappingProxyType
+
+import numpy as np
+
+from cogbaxter.kinematics import IkSolver
+from cogbaxter.nodes.records import ControllerReport, Pick, Position, SeenBlock, fold_yaw
+from cogbaxter.nodes.spatial.abstraction import abstract
+from cogbaxter.nodes.spatial.belief import (
+    ArmBelief,
+    BlockBelief,
+    BlockPose,
+    SpatialBelief,
+)
+from cogbaxter.nodes.spatial.geometry import block_pose_of, distance, horizontal
+from cogbaxter.nodes.spatial.mind_scene import FLOOR, finger_gap, hand_parts, hand_poses
+from cogbaxter.nodes.spatial.workspace import Workspace
+from cogbaxter.spatial import CameraIntrinsics, GripperState, Scene, ViewStatus
+from cogbaxter.world.placement import yaw_pose
+
+_TOP_POINTS = np.array(
+    [[0.0, 0.0], [0.35, 0.35], [0.35, -0.35], [-0.35, 0.35], [-0.35, -0.35]], dtype=np.float64
+)
+"""Where on a block's top face (in edges from its centre) visibility is asked."""
+
+_GRASP_REACH = 0.06
+"""How far (m) from the fingertips a block may be to be the one a closing gripper took."""
+
+
+class _Update:
+    """One sensing update in progress: mutable copies of the belief's parts and the scene."""
+
+    def __init__(self, workspace: Workspace, belief: SpatialBelief) -> None:
+        self.ws = workspace
+        self.cfg = workspace.config
+        self.scene: Scene = workspace.load(belief)
+        self.blocks: dict[str, BlockBelief] = dict(belief.blocks)
+        self.arms: dict[str, ArmBelief] = dict(belief.arms)
+        self.next_id = belief.next_id
+        self.belief = belief
+        self.hands = [part for arm in workspace.arms for part in hand_parts(arm)]
+
+    # -- ids --------------------------------------------------------------------------------
+
+    def new_id(self, prefix: str) -> str:
+        while True:
+            candidate = f"{prefix}{self.next_id}"
+            self.next_id += 1
+            if candidate not in self.blocks and not self.scene.has(candidate):
+                return candidate
+
+    def position(self, block: str) -> Position:
+        p = self.scene.pose(block)[:3, 3]
+        return (float(p[0]), float(p[1]), float(p[2]))
+
+    # -- placing blocks ---------------------------------------------------------------------
+
+    def _remove_pin(self, block: str) -> None:
+        record = self.blocks.get(block)
+        if record is not None and record.pin is not None:
+            if self.scene.has(record.pin):
+                self.scene.remove(record.pin)
+            self.blocks[block] = replace(record, pin=None)
+
+    def place(self, block: str, p: Position, yaw: float, record: BlockBelief) -> None:
+        """Puts ``block`` (new or believed) where it was reported, dropped onto what is found
+        under it, inferring hidden blocks or pinning it where nothing explains the gap."""
+        cfg = self.cfg
+        edge = cfg.block_edge
+        self.blocks[block] = record
+        self._remove_pin(block)
+        record = self.blocks[block]
+        exists = self.scene.has(block)
+        ignore = [*self.hands, *([block] if exists else [])]
+        x, y, z = p
+        # From the reported top face down, so that a centre reported a little inside the
+        # block below still finds that block's top.
+        hit = self.scene.ray_cast([x, y, z + edge / 2], [x, y, z - 2.0], ignore=ignore)
+        top = float(hit.p_World[2]) if hit.hit else None
+        bottom = z - edge / 2
+        if top is None:
+            z_drop = z
+        else:
+            gap = bottom - top
+            count = round(gap / edge)
+            if gap <= cfg.support_tolerance:
+                z_drop = top + edge / 2 + cfg.drop_gap
+            elif abs(gap - count * edge) <= cfg.support_tolerance and hit.id != FLOOR:
+                for k in range(count):
+                    hidden = self.new_id("h")
+                    self.scene.add_block(
+                        hidden,
+                        yaw_pose(x, y, top + edge / 2 + k * edge + cfg.drop_gap, yaw),
+                        size=edge,
+                        mass=cfg.block_mass,
+                        friction=cfg.block_friction,
+                    )
+                    self.blocks[hidden] = BlockBelief(hidden, known=False, hidden=True)
+                z_drop = top + edge / 2 + count * edge + cfg.drop_gap
+            else:
+                pin = f"pin_{block}"
+                height = gap
+                self.scene.add_table(
+                    pin,
+                    yaw_pose(x, y, top + height / 2, yaw),
+                    size=[0.8 * edge, 0.8 * edge, height],
+                )
+                self.blocks[block] = replace(record, pin=pin)
+                z_drop = top + height + edge / 2 + cfg.drop_gap
+        X = yaw_pose(x, y, z_drop, yaw)
+        if exists:
+            self.scene.move_block(block, X)
+        else:
+            self.scene.add_block(
+                block, X, size=edge, mass=cfg.block_mass, friction=cfg.block_friction
+            )
+
+    def delete(self, block: str) -> None:
+        self._remove_pin(block)
+        if self.scene.has(block):
+            self.scene.remove(block)
+        del self.blocks[block]
+
+    # -- arms -------------------------------------------------------------------------------
+
+    def arm(self, report: ControllerReport) -> None:
+        previous = self.arms.get(report.arm)
+        held = previous.held if previous is not None else None
+        offset = previous.held_offset if previous is not None else (0.0, 0.0, 0.0)
+        tip = report.fingertip
+        holding = report.gripper == GripperState.HOLDING
+        edge = self.cfg.block_edge
+        self.scene.set_robot_body_poses(
+            list(hand_parts(report.arm)),
+            hand_poses(
+                IkSolver.top_down_pose(tip, report.fingertip_yaw),
+                finger_gap(report.gripper, edge),
+                edge if holding else None,
+            ),
+            teleport=True,
+        )
+        if holding and held is None:
+            held = self._grasped(report)
+            if held is not None:
+                p = self.position(held)
+                dz = min(max(p[2] - tip[2], 0.0), self.cfg.block_edge)
+                offset = (0.0, 0.0, dz)
+                self._remove_pin(held)
+                self.scene.remove(held)
+                self.blocks[held] = replace(self.blocks[held], held_by=report.arm, missing=())
+        elif not holding and held is not None:
+            if held in self.blocks:
+                x, y, z = (t + o for t, o in zip(tip, offset, strict=True))
+                self.scene.add_block(
+                    held,
+                    yaw_pose(x, y, z, report.fingertip_yaw),
+                    size=self.cfg.block_edge,
+                    mass=self.cfg.block_mass,
+                    friction=self.cfg.block_friction,
+                )
+                self.blocks[held] = replace(self.blocks[held], held_by=None)
+            held = None
+        self.arms[report.arm] = ArmBelief(
+            report.arm,
+            report.time,
+            report.camera if report.camera is not None else (previous.camera if previous else None),
+            tip,
+            report.fingertip_yaw,
+            report.gripper,
+            report.status,
+            held,
+            offset,
+        )
+
+    def _grasped(self, report: ControllerReport) -> str | None:
+        goal = report.status.goal
+        free = [b for b, r in self.blocks.items() if r.held_by is None and self.scene.has(b)]
+        if isinstance(goal, Pick) and goal.block in free:
+            return goal.block
+        near = [(distance(self.position(b), report.fingertip), b) for b in free]
+        near = [(d, b) for d, b in near if d <= _GRASP_REACH]
+        return min(near)[1] if near else None
+
+    # -- sightings --------------------------------------------------------------------------
+
+    def _match_unknown(self, seen: SeenBlock) -> str | None:
+        best: tuple[float, str] | None = None
+        for block, record in self.blocks.items():
+            if record.known or record.held_by is not None or not self.scene.has(block):
+                continue
+            d = distance(self.position(block), seen.position)
+            if d <= self.cfg.fuse_radius and (best is None or d < best[0]):
+                best = (d, block)
+        return best[1] if best is not None else None
+
+    def sightings(self, report: ControllerReport) -> set[str]:
+        """Creates and moves the reported blocks; returns the ids reported."""
+        reported: set[str] = set()
+        when = report.camera.capture_time if report.camera is not None else report.time
+        for seen in report.blocks:
+            block = seen.name if seen.known else self._match_unknown(seen)
+            if block is not None and block in self.blocks and self.blocks[block].held_by:
+                reported.add(block)
+                continue
+            if block is None:
+                block = self.new_id("u")
+            record = self.blocks.get(block)
+            placed = record is None
+            if record is None:
+                # A letter where an inferred hidden block stands takes its place.
+                stand_in = self._match_hidden(seen.position)
+                if stand_in is not None:
+                    self.delete(stand_in)
+                record = BlockBelief(block, known=seen.known)
+                self.place(block, seen.position, seen.yaw, record)
+            else:
+                d = distance(self.position(block), seen.position)
+                same_camera = record.seen_by in ("", report.arm)
+                threshold = (
+                    self.cfg.move_threshold if same_camera else self.cfg.cross_camera_threshold
+                )
+                if record.hidden or d > threshold:
+                    placed = True
+                    self.place(block, seen.position, seen.yaw, record)
+            record = self.blocks[block]
+            self.blocks[block] = replace(
+                record,
+                hidden=False,
+                seen_by=report.arm if placed or not record.seen_by else record.seen_by,
+                last_seen=when,
+                missing=record.with_missing(report.arm, None),
+            )
+            reported.add(block)
+        return reported
+
+    def _match_hidden(self, p: Position) -> str | None:
+        for block, record in self.blocks.items():
+            if (
+                record.hidden
+                and self.scene.has(block)
+                and (
+                    horizontal(self.position(block), p) <= self.cfg.fuse_radius
+                    and abs(self.position(block)[2] - p[2]) <= self.cfg.block_edge / 2
+                )
+            ):
+                return block
+        return None
+
+    # -- deletions --------------------------------------------------------------------------
+
+    def deletions(self, report: ControllerReport, reported: set[str]) -> None:
+        camera = report.camera
+        if camera is None:
+            return
+        previous = self.belief.arms.get(report.arm)
+        if (
+            previous is not None
+            and previous.camera is not None
+            and (previous.camera.capture_time >= camera.capture_time)
+        ):
+            return  # no new frame: no new evidence
+        candidates = [
+            b
+            for b, r in self.blocks.items()
+            if b not in reported and r.held_by is None and self.scene.has(b)
+        ]
+        if not candidates:
+            return
+        expected = self.expected(camera.X_BaseCamera, camera.intrinsics, candidates)
+        blinded = not report.blocks and sum(expected) >= 2
+        now = camera.capture_time
+        for block, seen_expected in zip(candidates, expected, strict=True):
+            record = self.blocks[block]
+            if blinded:
+                continue
+            if not seen_expected:
+                if record.missing_since(report.arm) is not None:
+                    self.blocks[block] = replace(
+                        record, missing=record.with_missing(report.arm, None)
+                    )
+                continue
+            since = record.missing_since(report.arm)
+            if since is None:
+                self.blocks[block] = replace(record, missing=record.with_missing(report.arm, now))
+            elif now - since >= self.cfg.delete_after:
+                self.delete(block)
+
+    def expected(
+        self,
+        X_BaseCamera: tuple[float, ...],
+        intrinsics: tuple[float, float, float, float, float, float],
+        blocks: list[str],
+    ) -> list[bool]:
+        """For each block, whether the camera should see the whole of its top face."""
+        half = self.cfg.block_edge / 2
+        points = []
+        for block in blocks:
+            X = self.scene.pose(block)
+            local = np.column_stack(
+                [
+                    _TOP_POINTS * self.cfg.block_edge,
+                    np.full(len(_TOP_POINTS), half + 5e-4),
+                    np.ones(len(_TOP_POINTS)),
+                ]
+            )
+            points.append((local @ X.T)[:, :3])
+        p_Base = np.ascontiguousarray(np.concatenate(points))
+        w, h, fx, fy, cx, cy = intrinsics
+        m = self.cfg.view_margin
+        inner = CameraIntrinsics(
+            fx, fy, cx - m, cy - m, max(1, int(w - 2 * m)), max(1, int(h - 2 * m))
+        )
+        view = self.scene.visibility(
+            np.array(X_BaseCamera, dtype=np.float64).reshape(4, 4), inner, p_Base
+        )
+        visible = np.asarray(view.status) == int(ViewStatus.VISIBLE)
+        return [bool(v) for v in visible.reshape(len(blocks), len(_TOP_POINTS)).all(axis=1)]
+
+    # -- the end ----------------------------------------------------------------------------
+
+    def poses(self) -> dict[str, BlockPose]:
+        poses: dict[str, BlockPose] = {}
+        for block, record in self.blocks.items():
+            if record.held_by is not None:
+                arm = self.arms[record.held_by]
+                p = tuple(t + o for t, o in zip(arm.fingertip, arm.held_offset, strict=True))
+                poses[block] = BlockPose(p, fold_yaw(arm.fingertip_yaw))  # type: ignore[arg-type]
+            elif self.scene.has(block):
+                poses[block] = block_pose_of(self.scene.pose(block))
+        return poses
+
+
+def reports_of(observations: frozenset[object]) -> list[ControllerReport]:
+    """The controller reports among ``observations``, one per arm (the newest), by arm.
+
+    Raises:
+        TypeError: for an observation that is not a :class:`ControllerReport`.
+    """
+    by_arm: dict[str, ControllerReport] = {}
+    for item in observations:
+        if not isinstance(item, ControllerReport):
+            raise TypeError(
+                f"spatial node: expected ControllerReport observations, got {type(item).__name__}"
+            )
+        kept = by_arm.get(item.arm)
+        if kept is None or item.time > kept.time:
+            by_arm[item.arm] = item
+    return [by_arm[arm] for arm in sorted(by_arm)]
+
+
+def sense(
+    workspace: Workspace, reports: list[ControllerReport], belief: SpatialBelief
+) -> SpatialBelief:
+    """τ: the belief after the controllers' ``reports`` and one cycle of physics.
+
+    Raises:
+        ValueError: for a report from an arm the node does not know.
+    """
+    update = _Update(workspace, belief)
+    for report in reports:
+        if report.arm not in workspace.arms:
+            raise ValueError(
+                f"spatial node: a report from unknown arm {report.arm!r} "
+                f"(arms: {', '.join(workspace.arms)})"
+            )
+        update.arm(report)
+    for report in reports:
+        reported = update.sightings(report)
+        update.deletions(report, reported)
+    update.scene.step(workspace.substeps)
+    poses = update.poses()
+    held = {a.arm: a.held for a in update.arms.values() if a.held is not None}
+    support, facts = abstract(workspace, update.blocks, poses, held, belief.support)
+    time = max([belief.time, *(r.time for r in reports)])
+    return replace(
+        belief,
+        state=workspace.save(),
+        blocks=MappingProxyType(update.blocks),
+        poses=MappingProxyType(poses),
+        arms=MappingProxyType(update.arms),
+        support=MappingProxyType(support),
+        facts=facts,
+        time=time,
+        next_id=update.next_id,
+    )
+
+
+__all__ = ["reports_of", "sense"]

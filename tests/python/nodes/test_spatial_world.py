@@ -1,0 +1,189 @@
+"""The Spatial node on reports made from the simulated world's truth (report_maker.py): the
+abstraction against world.truth.piles(), deletion timing, hands, unseen supports."""
+
+from __future__ import annotations
+
+import itertools
+from collections import Counter
+
+import pytest
+from report_maker import ALPHABET, ReportMaker
+
+from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
+from cogbaxter.nodes.spatial.sensing import sense
+from cogbaxter.world.cameras import CameraSettings
+from cogbaxter.world.human import EventKind, HumanEvent, HumanSettings
+from cogbaxter.world.scenario import CalibrationSettings, Stack, WorldScenario
+from cogbaxter.world.simulation import BaxterWorld
+
+CAMERA = CameraSettings(mode=(640, 400), rate=5.0, noise=0.0)  # frames are not used here
+
+
+def world_of(*stacks: Stack, human: HumanSettings | None = None, seed: int = 0) -> BaxterWorld:
+    return BaxterWorld(
+        WorldScenario(
+            seed=seed,
+            stacks=stacks,
+            calibration=CalibrationSettings(miss=(0.01, 0.02), seed=seed),
+            camera=CAMERA,
+            human=human or HumanSettings(),
+        )
+    )
+
+
+class Run:
+    """The world, the report maker and the node's belief, stepped together."""
+
+    def __init__(self, world: BaxterWorld, ws: Workspace) -> None:
+        self.world = world
+        self.ws = ws
+        self.maker = ReportMaker(world, seed=world.scenario.seed)
+        self.belief = SpatialBelief(ws.initial_state())
+
+    def cycle(self) -> None:
+        self.world.step()
+        self.belief = sense(self.ws, sorted(self.maker.reports(), key=lambda r: r.arm), self.belief)
+
+    def run(self, seconds: float) -> None:
+        for _ in range(round(seconds / self.world.cycle_period)):
+            self.cycle()
+
+
+def truth_facts(world: BaxterWorld) -> set[tuple[str, ...]]:
+    """on / on_table facts from world.truth.piles(), letters of the alphabet only; a block
+    resting on an unknown symbol gives on_obstacle(X, ?)."""
+    facts = set()
+    for table, piles in world.truth.piles().items():
+        for pile in piles:
+            for upper, lower in itertools.pairwise(pile):
+                if upper in ALPHABET:
+                    facts.add(
+                        ("on", upper, lower) if lower in ALPHABET else ("on_obstacle", upper, "?")
+                    )
+            if pile[-1] in ALPHABET:
+                facts.add(("on_table", pile[-1], table))
+    return facts
+
+
+def belief_facts(belief: SpatialBelief) -> set[tuple[str, ...]]:
+    out = set()
+    for f in belief.facts:
+        if f[0] == "on_obstacle":
+            out.add(("on_obstacle", f[1], "?"))
+        elif f[0] in ("on", "on_table"):
+            out.add(f)
+    return out
+
+
+@pytest.fixture(scope="module")
+def ws() -> Workspace:
+    return Workspace(SpatialConfig())
+
+
+def test_the_initial_scene_is_believed_with_its_hidden_supports(ws) -> None:
+    world = world_of(
+        Stack("left_table", "AB", (0.36, 0.68)),
+        Stack("left_table", "C", (0.31, 0.80)),
+        Stack("right_table", "L", (0.40, -0.70)),
+    )
+    run = Run(world, ws)
+    run.run(1.5)
+    facts = run.belief.facts
+    assert ("on_table", "C", "left_table") in facts
+    assert ("on_table", "L", "right_table") in facts
+    # B was never seen under A: a hidden block stands in for it and A does not fall.
+    (hidden,) = [k for k, r in run.belief.blocks.items() if r.hidden]
+    assert ("on_obstacle", "A", hidden) in facts
+    assert ("obstacle", hidden, "left_table") in facts
+    truth_a = world.truth.block_pose("A")[:3, 3]
+    assert abs(run.belief.poses["A"].position[2] - truth_a[2]) < 0.01
+
+
+def test_a_block_removed_in_view_is_deleted_in_time_and_a_hand_deletes_nothing(ws) -> None:
+    human = HumanSettings(
+        script=(
+            HumanEvent(1.0, EventKind.HAND, arm="left", duration=0.3),
+            HumanEvent(3.0, EventKind.REMOVE, block="C"),
+        )
+    )
+    world = world_of(
+        Stack("left_table", "A", (0.34, 0.66)),
+        Stack("left_table", "C", (0.31, 0.80)),
+        human=human,
+    )
+    run = Run(world, ws)
+    deleted_at = None
+    while world.time < 5.0:
+        run.cycle()
+        if 0.5 <= world.time < 3.0:
+            assert {"A", "C"} <= set(run.belief.poses), world.time
+        if world.time >= 3.0 and deleted_at is None and "C" not in run.belief.poses:
+            deleted_at = world.time
+    assert deleted_at is not None
+    # Removed at 3.0 s: the last report of C is at most one frame later, deletion 0.5 s after.
+    assert 3.0 + 0.5 <= deleted_at <= 3.0 + 0.5 + 0.15
+    assert "A" in run.belief.poses
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_the_abstraction_agrees_with_the_truth(ws, seed) -> None:
+    human = HumanSettings(
+        rates={
+            EventKind.PUT: 0.08,
+            EventKind.TAKE: 0.08,
+            EventKind.MOVE: 0.08,
+            EventKind.REMOVE: 0.03,
+            EventKind.ADD: 0.03,
+            EventKind.HAND: 0.1,
+        },
+        tables=("left_table", "right_table"),
+        seed=seed,
+    )
+    world = world_of(
+        Stack("left_table", "A"),
+        Stack("left_table", "BC"),
+        Stack("right_table", "LT"),
+        Stack("right_table", "O"),
+        human=human,
+        seed=seed,
+    )
+    run = Run(world, ws)
+    run.run(2.0)  # the towers' lower blocks are never seen: let the hidden ones be inferred
+    last_change = 0.0
+    previous = truth_facts(world)
+    compared = agreed = 0
+    kinds: Counter[str] = Counter()
+    while world.time < 45.0:
+        run.cycle()
+        now = truth_facts(world)
+        if now != previous:
+            last_change = world.time
+            previous = now
+        # Settled: 1 s after the last change of the piles or event, and after a hand has gone
+        # (a hand pauses up to 2 s in front of a camera).
+        if world.time - last_change < 1.0 or any(
+            0.0 <= world.time - e.time < (3.0 if e.kind == EventKind.HAND else 1.0)
+            for e in world.truth.events
+        ):
+            continue
+        # Compare what is about blocks the robot has seen; a block on one it never saw (the
+        # lower blocks of the initial towers) rests on a hidden stand-in in the belief.
+        seen = {b for b, r in run.belief.blocks.items() if r.known}
+        on_unseen = {f[1] for f in now if f[0] == "on" and f[2] not in seen}
+        truth = {f for f in now if f[1] in seen and f[1] not in on_unseen}
+        mine = {f for f in belief_facts(run.belief) if f[1] in seen and f[1] not in on_unseen}
+        compared += 1
+        if truth == mine:
+            agreed += 1
+        else:
+            for f in truth - mine:
+                kinds[f"missing {f[0]}"] += 1
+            for f in mine - truth:
+                kinds[f"extra {f[0]}"] += 1
+    rate = agreed / compared
+    print(
+        f"seed {seed}: {agreed}/{compared} settled cycles agree ({100 * rate:.2f} %); "
+        f"disagreements by kind: {dict(kinds)}"
+    )
+    assert compared > 200
+    assert rate >= 0.99
