@@ -1,0 +1,314 @@
+"""From the TR node's robotic actions to each arm's quantitative goal (the policy π_θ).
+
+=====================================  ===========================================================
+TR action                              goal
+=====================================  ===========================================================
+(no action for the arm)                :class:`Home`
+``pickup(Arm, X, Table)``,             :class:`Pick` X at its believed centre and yaw (a held
+``pickup(Arm, X)``                     block keeps the goal it was picked with)
+``put_on_block(Arm, Y, Table)``        :class:`Put` at the pose on Y's top (Y's centre one edge
+                                       up, Y's yaw), ``on=Y``
+``put_on_table(Arm, Table)``,          :class:`Put` at a clear spot on Table, found in the
+``putdown(Arm, Table)``                mind's eye (below)
+=====================================  ===========================================================
+
+A goal stays the same value while the same action persists, unless it becomes invalid (the
+block to pick or to put onto was moved by more than ``move_threshold``, another block landed
+on the chosen spot); then it is chosen again.
+
+**Spots on a table.** Candidates on a grid ``spot_spacing`` apart, half an edge plus 1 cm
+inside the table's edges, keeping ``block_edge + finger_room`` from every believed block's
+centre (room for the open fingers either side); reachable top-down by the arm's IK from its
+home configuration; those the arm's camera sees from home first, then nearest the table's
+centre. The first candidate whose predicted put stands is chosen.
+
+**Predict before committing.** Every put (onto a block or a spot) is predicted
+(:mod:`~cogbaxter.nodes.spatial.prediction`); a put onto a block that would not stand is a
+failure, a spot that would not stand is passed over.
+
+Bad commands (unknown block, table or action, a put with nothing held, a table the arm cannot
+reach, two actions for one arm) give the arm :class:`Home` and a :class:`Failure`, which the
+percepts report as ``goal_failed(Arm, Kind)``; nothing raises.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from cogbaxter.nodes.records import Goal, GoalState, Home, Pick, Position, Put
+from cogbaxter.nodes.spatial.belief import (
+    Action,
+    ChosenGoal,
+    Failure,
+    SpatialBelief,
+)
+from cogbaxter.nodes.spatial.geometry import distance, horizontal
+from cogbaxter.nodes.spatial.prediction import predict_put
+from cogbaxter.nodes.spatial.workspace import Workspace
+from cogbaxter.spatial import GripperState, ViewStatus
+from cogbaxter.world.layout import reachable_tables
+
+PICK_ACTIONS = ("pickup",)
+PUT_ON_BLOCK = ("put_on_block",)
+PUT_ON_TABLE = ("put_on_table", "putdown")
+
+_SPOTS_PREDICTED = 4
+"""How many candidate spots are predicted at most before giving up."""
+
+
+class _RefusedError(Exception):
+    def __init__(self, kind: str, reason: str) -> None:
+        super().__init__(reason)
+        self.kind = kind
+        self.reason = reason
+
+
+def _reachable(workspace: Workspace, arm: str, p: Position, yaw: float) -> bool:
+    tip = (p[0], p[1], p[2] - 0.01)
+    result = workspace.solvers[arm].solve_top_down(
+        tip, yaw, seed=workspace.home_joints[arm], yaw_symmetry=4
+    )
+    return result.ok
+
+
+def _holding(belief: SpatialBelief, arm: str) -> bool:
+    state = belief.arms.get(arm)
+    return state is not None and (state.held is not None or state.gripper == GripperState.HOLDING)
+
+
+def _block(belief: SpatialBelief, name: str) -> str:
+    if name not in belief.poses:
+        raise _RefusedError("unknown_block", f"unknown block {name!r}")
+    return name
+
+
+def _table(workspace: Workspace, arm: str, name: str) -> str:
+    if name not in workspace.tables:
+        raise _RefusedError(
+            "unknown_table", f"unknown table {name!r} (tables: {', '.join(workspace.tables)})"
+        )
+    if name not in {t.name for t in reachable_tables(arm)}:
+        raise _RefusedError("unreachable", f"the {arm} arm cannot reach {name}")
+    return name
+
+
+def _pick(workspace: Workspace, belief: SpatialBelief, arm: str, args: tuple[str, ...]) -> Pick:
+    if len(args) not in (1, 2):
+        raise _RefusedError("bad_action", "pickup takes (arm, block) or (arm, block, table)")
+    block = _block(belief, args[0])
+    if len(args) == 2:
+        _table(workspace, arm, args[1])
+    record = belief.blocks[block]
+    held = belief.held(arm)
+    if record.held_by is not None and record.held_by != arm:
+        raise _RefusedError("held_elsewhere", f"{block} is held by the {record.held_by} arm")
+    if held is not None and held != block:
+        raise _RefusedError("already_holding", f"the {arm} arm already holds {held}")
+    pose = belief.poses[block]
+    if not _reachable(workspace, arm, pose.position, pose.yaw):
+        raise _RefusedError("unreachable", f"the {arm} arm cannot reach {block} at {pose.position}")
+    return Pick(arm, block, pose.position, pose.yaw)
+
+
+def _put_on_block(
+    workspace: Workspace, belief: SpatialBelief, arm: str, args: tuple[str, ...]
+) -> Put:
+    if len(args) not in (1, 2):
+        raise _RefusedError("bad_action", "put_on_block takes (arm, block) or (arm, block, table)")
+    if not _holding(belief, arm):
+        raise _RefusedError("nothing_held", f"the {arm} arm holds nothing to put on {args[0]}")
+    below = _block(belief, args[0])
+    if len(args) == 2:
+        _table(workspace, arm, args[1])
+    if belief.blocks[below].held_by is not None or belief.held(arm) == below:
+        raise _RefusedError("held_elsewhere", f"{below} is held")
+    pose = belief.poses[below]
+    x, y, z = pose.position
+    target = (x, y, z + workspace.config.block_edge)
+    if not _reachable(workspace, arm, target, pose.yaw):
+        raise _RefusedError("unreachable", f"the {arm} arm cannot reach the top of {below}")
+    prediction = predict_put(workspace, belief, target, pose.yaw)
+    if not prediction.stands:
+        raise _RefusedError(
+            "would_fall",
+            f"a block put on {below} would not stand (it would end at "
+            f"{tuple(round(v, 3) for v in prediction.final)}"
+            + (f", knocking {', '.join(prediction.disturbed)}" if prediction.disturbed else "")
+            + ")",
+        )
+    return Put(arm, target, pose.yaw, on=below)
+
+
+def _spot_is_clear(
+    workspace: Workspace, belief: SpatialBelief, p: Position, carried: str | None
+) -> bool:
+    room = workspace.config.block_edge + workspace.config.finger_room
+    return all(
+        horizontal(pose.position, p) >= room
+        for block, pose in belief.poses.items()
+        if block != carried and belief.blocks[block].held_by is None
+    )
+
+
+def spots(workspace: Workspace, belief: SpatialBelief, arm: str, table: str) -> list[Position]:
+    """The clear, reachable spots on ``table`` for ``arm``, best first."""
+    cfg = workspace.config
+    t = workspace.tables[table]
+    z = t.top_centre[2] + cfg.block_edge / 2
+    carried = belief.held(arm)
+    grid = t.grid(cfg.spot_spacing, cfg.block_edge / 2 + 0.01)
+    clear = [
+        (float(x), float(y), z)
+        for x, y in grid
+        if _spot_is_clear(workspace, belief, (float(x), float(y), z), carried)
+    ]
+    if not clear:
+        return []
+    scene = workspace.load(belief)
+    points = np.array([(x, y, z + cfg.block_edge / 2 + 5e-4) for x, y, z in clear])
+    view = scene.visibility(workspace.X_BaseHomeCamera[arm], workspace.intrinsics, points)
+    in_view = np.asarray(view.status) == int(ViewStatus.VISIBLE)
+    centre = t.top_centre
+    order = sorted(
+        range(len(clear)),
+        key=lambda i: (not in_view[i], round(horizontal(clear[i], centre), 6), clear[i]),
+    )
+    return [clear[i] for i in order if _reachable(workspace, arm, clear[i], 0.0)]
+
+
+def _put_on_table(
+    workspace: Workspace, belief: SpatialBelief, arm: str, args: tuple[str, ...]
+) -> Put:
+    if len(args) != 1:
+        raise _RefusedError("bad_action", "put_on_table takes (arm, table)")
+    table = _table(workspace, arm, args[0])
+    if not _holding(belief, arm):
+        raise _RefusedError("nothing_held", f"the {arm} arm holds nothing to put on {table}")
+    candidates = spots(workspace, belief, arm, table)
+    if not candidates:
+        raise _RefusedError("no_clear_spot", f"no clear spot on {table} the {arm} arm reaches")
+    for spot in candidates[:_SPOTS_PREDICTED]:
+        if predict_put(workspace, belief, spot, 0.0).stands:
+            return Put(arm, spot, 0.0)
+    raise _RefusedError("would_fall", f"no spot on {table} where a put block would stand")
+
+
+def goal_for(workspace: Workspace, belief: SpatialBelief, action: Action) -> Goal:
+    """The goal for one TR action of one arm.
+
+    Raises:
+        _RefusedError: with the failure's kind and reason when there is none.
+    """
+    name, arm, *rest = action
+    args = tuple(rest)
+    if name in PICK_ACTIONS:
+        return _pick(workspace, belief, arm, args)
+    if name in PUT_ON_BLOCK:
+        return _put_on_block(workspace, belief, arm, args)
+    if name in PUT_ON_TABLE:
+        return _put_on_table(workspace, belief, arm, args)
+    raise _RefusedError("unknown_action", f"unknown action {name!r}")
+
+
+def still_valid(workspace: Workspace, belief: SpatialBelief, chosen: ChosenGoal) -> bool:
+    """Whether a goal chosen earlier still fits the belief."""
+    goal = chosen.goal
+    limit = workspace.config.move_threshold
+    if isinstance(goal, Pick):
+        record = belief.blocks.get(goal.block)
+        if record is None or record.held_by is not None:
+            return record is not None and record.held_by == goal.arm
+        return distance(belief.poses[goal.block].position, goal.position) <= limit
+    if isinstance(goal, Put) and goal.on is not None:
+        record = belief.blocks.get(goal.on)
+        if record is None or record.held_by is not None:
+            return False
+        x, y, z = belief.poses[goal.on].position
+        return distance((x, y, z + workspace.config.block_edge), goal.position) <= limit
+    if isinstance(goal, Put):
+        return _spot_is_clear(workspace, belief, goal.position, chosen.carried)
+    return True
+
+
+def _controller_failed(belief: SpatialBelief, arm: str, goal: Goal) -> str | None:
+    state = belief.arms.get(arm)
+    if state is None or state.status is None:
+        return None
+    status = state.status
+    if status.goal == goal and status.state == GoalState.FAILED:
+        return status.reason or "the controller failed the goal"
+    return None
+
+
+def choose(
+    workspace: Workspace, belief: SpatialBelief, actions: Iterable[Action]
+) -> tuple[dict[str, ChosenGoal], dict[str, Failure]]:
+    """Every arm's goal for the TR actions, and the failures.
+
+    Actions are grouped by their arm (their first argument); an action naming an arm the node
+    does not know is a failure recorded under that name.
+    """
+    by_arm: dict[str, list[Action]] = {arm: [] for arm in workspace.arms}
+    failures: dict[str, Failure] = {}
+    for action in actions:
+        if len(action) < 2:
+            failures[str(action[0]) if action else "?"] = Failure(
+                tuple(action), f"action {action!r} names no arm", "bad_action"
+            )
+            continue
+        if action[1] not in by_arm:
+            failures[action[1]] = Failure(
+                tuple(action),
+                f"unknown arm {action[1]!r} (arms: {', '.join(workspace.arms)})",
+                "unknown_arm",
+            )
+            continue
+        by_arm[action[1]].append(tuple(action))
+    chosen: dict[str, ChosenGoal] = {}
+    for arm, acts in by_arm.items():
+        if not acts:
+            chosen[arm] = ChosenGoal(None, Home(arm))
+            continue
+        if len(acts) > 1:
+            failures[arm] = Failure(
+                min(acts), f"the {arm} arm was given {len(acts)} actions at once", "conflict"
+            )
+            chosen[arm] = ChosenGoal(None, Home(arm))
+            continue
+        action = acts[0]
+        earlier = belief.failures.get(arm)
+        previous = belief.goals.get(arm)
+        if previous is not None and previous.action == action:
+            reason = _controller_failed(belief, arm, previous.goal)
+            if reason is not None:
+                failures[arm] = Failure(action, reason, "controller")
+                chosen[arm] = ChosenGoal(None, Home(arm))
+                continue
+            if still_valid(workspace, belief, previous):
+                chosen[arm] = previous
+                if earlier is not None and earlier.action == action:
+                    failures[arm] = earlier
+                continue
+        try:
+            goal = goal_for(workspace, belief, action)
+        except _RefusedError as refused:
+            failures[arm] = Failure(action, refused.reason, refused.kind)
+            chosen[arm] = ChosenGoal(None, Home(arm))
+            continue
+        chosen[arm] = ChosenGoal(action, goal, belief.held(arm))
+        if earlier is not None and earlier.action == action:
+            failures[arm] = earlier
+    return chosen, failures
+
+
+__all__ = [
+    "PICK_ACTIONS",
+    "PUT_ON_BLOCK",
+    "PUT_ON_TABLE",
+    "choose",
+    "goal_for",
+    "spots",
+    "still_valid",
+]
