@@ -13,11 +13,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from cogbaxter.nodes.records import Position
 from cogbaxter.nodes.spatial.belief import SpatialBelief
 from cogbaxter.nodes.spatial.geometry import block_pose_of, distance
 from cogbaxter.nodes.spatial.workspace import Workspace
+from cogbaxter.spatial import BodyKind, Scene
 from cogbaxter.world.placement import yaw_pose
 
 _STILL = 5e-4
@@ -44,6 +46,13 @@ class Prediction:
     seconds: float
 
 
+def _block_positions(scene: Scene) -> tuple[list[str], NDArray[np.float64]]:
+    snapshot = scene.snapshot()
+    rows = np.flatnonzero(snapshot.kind == int(BodyKind.BLOCK))
+    ids = snapshot.ids
+    return [ids[i] for i in rows], snapshot.pose[rows, :3, 3]
+
+
 def predict_put(
     workspace: Workspace, belief: SpatialBelief, position: Position, yaw: float
 ) -> Prediction:
@@ -60,16 +69,14 @@ def predict_put(
         mass=cfg.block_mass,
         friction=cfg.block_friction,
     )
-    ids = scene.block_ids()
-    start = np.array([scene.pose(b)[:3, 3] for b in ids])
-    last = start.copy()
-    steps = workspace.substeps
+    ids, start = _block_positions(scene)
+    last = start
     cycles = max(1, round(cfg.predict_seconds / cfg.cycle_period))
     minimum = round(_MIN_SECONDS / cfg.cycle_period)
     done = 0
     for done in range(1, cycles + 1):
-        scene.step(steps)
-        now = np.array([scene.pose(b)[:3, 3] for b in ids])
+        scene.step(workspace.substeps)
+        _, now = _block_positions(scene)
         still = float(np.max(np.linalg.norm(now - last, axis=1))) <= _STILL
         last = now
         if still and done >= minimum:

@@ -34,6 +34,7 @@ from dataclasses import replace
 from types import MappingProxyType
 
 import numpy as np
+from numpy.typing import NDArray
 
 from cogbaxter.kinematics import IkSolver
 from cogbaxter.nodes.records import ControllerReport, Pick, Position, SeenBlock, fold_yaw
@@ -44,10 +45,10 @@ from cogbaxter.nodes.spatial.belief import (
     BlockPose,
     SpatialBelief,
 )
-from cogbaxter.nodes.spatial.geometry import block_pose_of, distance, horizontal
+from cogbaxter.nodes.spatial.geometry import block_poses, distance, horizontal
 from cogbaxter.nodes.spatial.mind_scene import FLOOR, finger_gap, hand_parts, hand_poses
 from cogbaxter.nodes.spatial.workspace import Workspace
-from cogbaxter.spatial import CameraIntrinsics, GripperState, Scene, ViewStatus
+from cogbaxter.spatial import BodyKind, CameraIntrinsics, GripperState, Scene, ViewStatus
 from cogbaxter.world.placement import yaw_pose
 
 _TOP_POINTS = np.array(
@@ -71,6 +72,23 @@ class _Update:
         self.next_id = belief.next_id
         self.belief = belief
         self.hands = [part for arm in workspace.arms for part in hand_parts(arm)]
+        self._X = self.block_poses()
+
+    def block_poses(self) -> dict[str, NDArray[np.float64]]:
+        """Every block's pose in the scene now, from one snapshot."""
+        snapshot = self.scene.snapshot()
+        kinds = snapshot.kind
+        return {
+            b: snapshot.pose[i]
+            for i, b in enumerate(snapshot.ids)
+            if kinds[i] == int(BodyKind.BLOCK)
+        }
+
+    def pose_of(self, block: str) -> NDArray[np.float64]:
+        X = self._X.get(block)
+        if X is None:
+            X = self._X[block] = self.scene.pose(block)
+        return X
 
     # -- ids --------------------------------------------------------------------------------
 
@@ -82,8 +100,8 @@ class _Update:
                 return candidate
 
     def position(self, block: str) -> Position:
-        p = self.scene.pose(block)[:3, 3]
-        return (float(p[0]), float(p[1]), float(p[2]))
+        x, y, z = self.pose_of(block)[:3, 3].tolist()
+        return (x, y, z)
 
     # -- placing blocks ---------------------------------------------------------------------
 
@@ -140,6 +158,7 @@ class _Update:
                 self.blocks[block] = replace(record, pin=pin)
                 z_drop = top + height + edge / 2 + cfg.drop_gap
         X = yaw_pose(x, y, z_drop, yaw)
+        self._X.pop(block, None)
         if exists:
             self.scene.move_block(block, X)
         else:
@@ -148,6 +167,7 @@ class _Update:
             )
 
     def delete(self, block: str) -> None:
+        self._X.pop(block, None)
         self._remove_pin(block)
         if self.scene.has(block):
             self.scene.remove(block)
@@ -178,6 +198,7 @@ class _Update:
                 dz = min(max(p[2] - tip[2], 0.0), self.cfg.block_edge)
                 offset = (0.0, 0.0, dz)
                 self._remove_pin(held)
+                self._X.pop(held, None)
                 self.scene.remove(held)
                 self.blocks[held] = replace(self.blocks[held], held_by=report.arm, missing=())
         elif not holding and held is not None:
@@ -324,19 +345,16 @@ class _Update:
         blocks: list[str],
     ) -> list[bool]:
         """For each block, whether the camera should see the whole of its top face."""
-        half = self.cfg.block_edge / 2
-        points = []
-        for block in blocks:
-            X = self.scene.pose(block)
-            local = np.column_stack(
-                [
-                    _TOP_POINTS * self.cfg.block_edge,
-                    np.full(len(_TOP_POINTS), half + 5e-4),
-                    np.ones(len(_TOP_POINTS)),
-                ]
-            )
-            points.append((local @ X.T)[:, :3])
-        p_Base = np.ascontiguousarray(np.concatenate(points))
+        edge = self.cfg.block_edge
+        local = np.column_stack(
+            [
+                _TOP_POINTS * edge,
+                np.full(len(_TOP_POINTS), edge / 2 + 5e-4),
+                np.ones(len(_TOP_POINTS)),
+            ]
+        )
+        X = np.stack([self.pose_of(b) for b in blocks])
+        p_Base = np.ascontiguousarray(np.einsum("kij,pj->kpi", X, local)[..., :3].reshape(-1, 3))
         w, h, fx, fy, cx, cy = intrinsics
         m = self.cfg.view_margin
         inner = CameraIntrinsics(
@@ -351,14 +369,16 @@ class _Update:
     # -- the end ----------------------------------------------------------------------------
 
     def poses(self) -> dict[str, BlockPose]:
-        poses: dict[str, BlockPose] = {}
+        """Every believed block's pose after the physics: held blocks at their gripper."""
+        scene = self.block_poses()
+        ids = [b for b, r in self.blocks.items() if r.held_by is None and b in scene]
+        found = block_poses(np.array([scene[b] for b in ids])) if ids else []
+        poses = dict(zip(ids, found, strict=True))
         for block, record in self.blocks.items():
             if record.held_by is not None:
                 arm = self.arms[record.held_by]
-                p = tuple(t + o for t, o in zip(arm.fingertip, arm.held_offset, strict=True))
-                poses[block] = BlockPose(p, fold_yaw(arm.fingertip_yaw))  # type: ignore[arg-type]
-            elif self.scene.has(block):
-                poses[block] = block_pose_of(self.scene.pose(block))
+                x, y, z = (t + o for t, o in zip(arm.fingertip, arm.held_offset, strict=True))
+                poses[block] = BlockPose((x, y, z), fold_yaw(arm.fingertip_yaw))
         return poses
 
 
