@@ -101,7 +101,7 @@ def summary(name: str, samples: list[float], baseline: float | None) -> str:
     return f"{name:<44} median {median:7.3f} ms  p95 {p95:7.3f} ms{ratio}"
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--repeats", type=int, default=400)
     parser.add_argument("--quick", action="store_true", help="a smoke run (20 repeats)")
@@ -195,8 +195,7 @@ def main(argv: list[str] | None = None) -> int:
     print(summary("put prediction (target <= 5 ms)", samples["predict"], base))
     print(summary("save_state, 20 blocks", samples["save"], base))
     print(summary("restore_state, 20 blocks (target < 0.5 ms)", samples["restore"], base))
-    return 0
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    main()
