@@ -64,3 +64,10 @@ def report(
         effort=(0.0, 0.0, 0.0),
         status=GoalStatus(goal, state, reason=reason),
     )
+
+
+def holding(arm: str, t: float, fingertip: Position, goal: Goal | None) -> ControllerReport:
+    """A report from ``arm`` holding a block with its fingertips at ``fingertip``, camera off."""
+    return report(
+        arm, t, camera=False, fingertip=fingertip, gripper=GripperState.HOLDING, goal=goal
+    )

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from synthetic_reports import EDGE, on_table, report, seen
+from synthetic_reports import EDGE, holding, on_table, report, seen
 
 from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.nodes.records import GoalState, Home, Pick, Put
@@ -14,7 +14,6 @@ from cogbaxter.nodes.spatial.goals import choose, spots
 from cogbaxter.nodes.spatial.node import GoalChoice
 from cogbaxter.nodes.spatial.prediction import predict_put
 from cogbaxter.nodes.spatial.sensing import sense
-from cogbaxter.spatial import GripperState
 from cogbaxter.world.layout import HOMES, TABLES
 
 PERIOD = 0.05
@@ -46,16 +45,7 @@ def believed(ws: Workspace, held: bool = False) -> SpatialBelief:
         tip = HOMES["left"].p_BaseGripper
         b = sense(
             ws,
-            [
-                report(
-                    "left",
-                    b.time + PERIOD,
-                    camera=False,
-                    fingertip=tip,
-                    gripper=GripperState.HOLDING,
-                    goal=pick,
-                )
-            ],
+            [holding("left", b.time + PERIOD, tip, pick)],
             b,
         )
         # Carried away from the table: the grasp offset is taken where it was grasped.

@@ -7,7 +7,7 @@ from collections.abc import Callable
 
 import numpy as np
 import pytest
-from synthetic_reports import EDGE, HOME_CAMERA, on_table, report, seen
+from synthetic_reports import EDGE, HOME_CAMERA, holding, on_table, report, seen
 
 from cogbaxter.nodes.records import ControllerReport, Pick
 from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
@@ -124,16 +124,7 @@ def test_a_held_block_follows_the_gripper_and_a_release_above_a_stack_lands_on_i
     grasp_tip = (a[0], a[1], a[2] - 0.012)
     belief = sense(
         ws,
-        [
-            report(
-                "left",
-                belief.time + PERIOD,
-                camera=False,
-                fingertip=grasp_tip,
-                gripper=GripperState.HOLDING,
-                goal=pick,
-            )
-        ],
+        [holding("left", belief.time + PERIOD, grasp_tip, pick)],
         belief,
     )
     assert ("holding", "left", "A") in belief.facts
@@ -225,3 +216,15 @@ def test_two_cameras_with_different_biases_are_fused_without_oscillating(ws) -> 
     steps = np.linalg.norm(np.diff(np.array(track), axis=0), axis=1)
     assert set(b.poses) == {"C"}
     assert int(np.sum(steps > 0.01)) == 0
+
+
+def test_a_belief_kept_from_earlier_is_a_value_its_scene_comes_back(ws) -> None:
+    p = on_table("left_table")
+    earlier = run(ws, fresh(ws), lambda t: [report("left", t, (seen("A", p, t),))], 0.3)
+    far = (p[0] + 0.1, p[1], p[2])
+    later = run(ws, earlier, lambda t: [report("left", t, (seen("A", far, t),))], 0.3)
+    assert later.poses["A"].position[0] == pytest.approx(far[0], abs=0.003)
+    # Updating the earlier belief again starts from its own scene, not the later one's.
+    again = sense(ws, [report("left", earlier.time + PERIOD, (seen("A", p, 0.0),))], earlier)
+    assert again.poses["A"].position[0] == pytest.approx(p[0], abs=0.003)
+    assert earlier.poses["A"].position[0] == pytest.approx(p[0], abs=0.003)
