@@ -24,7 +24,8 @@ One update, for the reports of both controllers:
    Blocks out of view or hidden (under or behind others) are kept: object permanence. A frame
    in which a camera reports nothing while it should see two or more blocks is taken as a
    blinded frame (a hand over the lens, the lights out), not as evidence.
-4. **Physics** runs for one cycle.
+4. **Physics** runs for the time since the last update (the cycle's duration; one cycle when
+   no time has passed, at most a second after a gap in the reports).
 5. **Abstraction** (:mod:`~cogbaxter.nodes.spatial.abstraction`) of the new poses.
 """
 
@@ -400,6 +401,19 @@ def reports_of(observations: frozenset[object]) -> list[ControllerReport]:
     return [by_arm[arm] for arm in sorted(by_arm)]
 
 
+_LONGEST_STEP = 1.0
+"""Most simulated time (s) one update runs physics for, after a gap in the reports."""
+
+
+def _substeps(workspace: Workspace, elapsed: float) -> int:
+    """Substeps for the time since the last update: the cycle's duration, or one cycle when
+    no time is known to have passed."""
+    if elapsed <= 0:
+        return workspace.substeps
+    rate = workspace.substeps / workspace.config.cycle_period
+    return max(1, round(min(elapsed, _LONGEST_STEP) * rate))
+
+
 def sense(
     workspace: Workspace, reports: list[ControllerReport], belief: SpatialBelief
 ) -> SpatialBelief:
@@ -419,11 +433,11 @@ def sense(
     for report in reports:
         reported = update.sightings(report)
         update.deletions(report, reported)
-    update.scene.step(workspace.substeps)
+    time = max([belief.time, *(r.time for r in reports)])
+    update.scene.step(_substeps(workspace, time - belief.time if belief.time > 0 else 0.0))
     poses = update.poses()
     held = {a.arm: a.held for a in update.arms.values() if a.held is not None}
     support, facts = abstract(workspace, update.blocks, poses, held, belief.support)
-    time = max([belief.time, *(r.time for r in reports)])
     return replace(
         belief,
         state=workspace.save(),
