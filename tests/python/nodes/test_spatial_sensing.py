@@ -228,3 +228,35 @@ def test_a_belief_kept_from_earlier_is_a_value_its_scene_comes_back(ws) -> None:
     again = sense(ws, [report("left", earlier.time + PERIOD, (seen("A", p, 0.0),))], earlier)
     assert again.poses["A"].position[0] == pytest.approx(p[0], abs=0.003)
     assert earlier.poses["A"].position[0] == pytest.approx(p[0], abs=0.003)
+
+
+def test_an_unknown_symbol_seen_by_both_cameras_is_one_obstacle(ws) -> None:
+    p = on_table("shared_table")
+    q = (p[0] + 0.04, p[1] - 0.02, p[2])  # 4.5 cm apart: beyond the one-camera radius
+    r = (p[0] - 0.09, p[1], p[2])  # a second unknown block beside it
+    left_view, right_view = HOME_CAMERA["left"].copy(), HOME_CAMERA["right"].copy()
+    left_view[:3, 3] += (0.18, -0.72, 0.0)
+    right_view[:3, 3] += (0.18, 0.72, 0.0)
+
+    def reports(t: float) -> list[ControllerReport]:
+        return [
+            report(
+                "left",
+                t,
+                (seen("?1", p, t, known=False), seen("?2", r, t, known=False)),
+                X_camera=left_view,
+            ),
+            report(
+                "right",
+                t,
+                (seen("?7", q, t, known=False), seen("?8", r2, t, known=False)),
+                X_camera=right_view,
+            ),
+        ]
+
+    r2 = (r[0] + 0.04, r[1] - 0.02, r[2])
+    b = run(ws, fresh(ws), reports, 1.0)
+    ids = set(b.blocks)
+    b = run(ws, b, reports, 2.0)
+    assert set(b.blocks) == ids and len(ids) == 2  # never deleted, never duplicated
+    assert sorted(f[0] for f in b.facts) == ["obstacle", "obstacle"]

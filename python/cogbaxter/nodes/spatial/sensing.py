@@ -237,13 +237,20 @@ class _Update:
 
     # -- sightings --------------------------------------------------------------------------
 
-    def _match_unknown(self, seen: SeenBlock) -> str | None:
+    def _match_unknown(self, seen: SeenBlock, arm: str, taken: set[str]) -> str | None:
+        """The believed unknown-symbol block a sighting is: the nearest not matched yet in
+        this report, within ``fuse_radius`` of where this camera placed it, or within
+        ``cross_camera_threshold`` of where the other camera did (their biases differ)."""
         best: tuple[float, str] | None = None
         for block, record in self.blocks.items():
-            if record.known or record.held_by is not None or not self.scene.has(block):
+            if record.known or record.held_by is not None or block in taken:
                 continue
+            if not self.scene.has(block):
+                continue
+            same = record.seen_by in ("", arm)
+            radius = self.cfg.fuse_radius if same else self.cfg.cross_camera_threshold
             d = distance(self.position(block), seen.position)
-            if d <= self.cfg.fuse_radius and (best is None or d < best[0]):
+            if d <= radius and (best is None or d < best[0]):
                 best = (d, block)
         return best[1] if best is not None else None
 
@@ -252,7 +259,7 @@ class _Update:
         reported: set[str] = set()
         when = report.camera.capture_time if report.camera is not None else report.time
         for seen in report.blocks:
-            block = seen.name if seen.known else self._match_unknown(seen)
+            block = seen.name if seen.known else self._match_unknown(seen, report.arm, reported)
             if block is not None and block in self.blocks and self.blocks[block].held_by:
                 reported.add(block)
                 continue
