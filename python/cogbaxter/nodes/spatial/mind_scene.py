@@ -71,7 +71,7 @@ def build_mind_scene(
     config: SceneConfig | None = None,
     block_edge: float = 0.05,
 ) -> Scene:
-    """A new mind's-eye scene: floor, tables, and a hand box per arm parked below the floor.
+    """A new mind's-eye scene: floor, tables, and each arm's hand boxes parked below the floor.
 
     Args:
         tables: the tables by name (default: the layout's three).

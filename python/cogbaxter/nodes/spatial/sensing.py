@@ -3,12 +3,12 @@
 One update, for the reports of both controllers:
 
 1. **Arms.** Each report's camera pose, fingertip pose, gripper state and goal status replace
-   the arm's. The arm's hand box (see :mod:`~cogbaxter.nodes.spatial.mind_scene`) moves to the
-   reported fingertip. A gripper that starts HOLDING takes the block its Pick goal named (else
-   the believed block nearest the fingertips): the block leaves the physics and follows the
-   fingertip at the offset it had when grasped. A gripper that stops HOLDING lets its block go
-   where the fingertips are: it falls and settles by physics (onto a stack, if released a
-   little above one).
+   the arm's. The arm's hand boxes (fingers and held block, see
+   :mod:`~cogbaxter.nodes.spatial.mind_scene`) move to the reported fingertip. A gripper that
+   starts HOLDING takes the block its Pick goal named (else the believed block nearest the
+   fingertips): the block leaves the physics and follows the fingertip at the offset it had
+   when grasped. A gripper that stops HOLDING lets its block go where the fingertips are: it
+   falls and settles by physics (onto a stack, if released a little above one).
 2. **Sightings.** Each reported block is matched by letter (an unknown symbol by position, or
    else given a generated id ``u<n>``). One the scene lacks is **created** at the reported
    place; one far from its believed place is **moved** there (beyond ``move_threshold`` for
@@ -17,13 +17,14 @@ One update, for the reports of both controllers:
    just above the support found under them; a reported block with a gap under it that a whole
    number of blocks explains gets **hidden** inferred blocks (``h<n>``) under it, any other gap
    a static **pin**, so that it does not fall in the mind's eye.
-3. **Deletions.** For each camera with a frame, every believed block it did not report is
-   checked with the scene's visibility query from the reported camera pose: five points of
-   the block's top face must all be visible (in the frustum, nothing in the way: other blocks,
-   either hand). A block so expected but unreported for ``delete_after`` seconds is deleted.
-   Blocks out of view or hidden (under or behind others) are kept: object permanence. A frame
-   in which a camera reports nothing while it should see two or more blocks is taken as a
-   blinded frame (a hand over the lens, the lights out), not as evidence.
+3. **Deletions.** For each camera with a new frame, every believed block it did not report
+   is checked with the scene's visibility query from the reported camera pose: five points of
+   the block's top face must all be visible (in the frustum, ``view_margin`` pixels inside the
+   border, nothing in the way: other blocks, either arm's fingers or held block). A block so
+   expected but unreported for ``delete_after`` seconds is deleted. Blocks out of view or
+   hidden (under or behind others) are kept: object permanence. A frame in which a camera
+   reports nothing while it should see two or more blocks is taken as a blinded frame (a hand
+   over the lens, the lights out), not as evidence.
 4. **Physics** runs for the time since the last update (the cycle's duration; one cycle when
    no time has passed, at most a second after a gap in the reports).
 5. **Abstraction** (:mod:`~cogbaxter.nodes.spatial.abstraction`) of the new poses.
