@@ -260,3 +260,14 @@ def test_an_unknown_symbol_seen_by_both_cameras_is_one_obstacle(ws) -> None:
     b = run(ws, b, reports, 2.0)
     assert set(b.blocks) == ids and len(ids) == 2  # never deleted, never duplicated
     assert sorted(f[0] for f in b.facts) == ["obstacle", "obstacle"]
+
+
+def test_a_blank_view_is_no_evidence_until_it_has_lasted_the_blind_limit(ws) -> None:
+    a, c = on_table("left_table", dx=-0.06), on_table("left_table", dx=0.06)
+    b = run(ws, fresh(ws), lambda t: [report("left", t, (seen("A", a, t), seen("C", c, t)))], 0.3)
+    start = b.time
+    b = run(ws, b, lambda t: [report("left", t)], 2.9)  # a hand over the lens for 2.9 s
+    assert set(b.poses) == {"A", "C"}
+    b = run(ws, b, lambda t: [report("left", t)], 0.75)  # still nothing: both were taken
+    assert set(b.poses) == set()
+    assert b.time - start == pytest.approx(3.65)

@@ -50,6 +50,9 @@ class SpatialConfig:
             for the put to count as standing.
         spot_spacing: spacing (m) of the candidate spots on a table.
         finger_room: clear distance (m) beside a put block needed for the open fingers.
+        blind_limit: how long (s) a camera may report nothing while it should see two or more
+            blocks (a hand over the lens, the lights out) before its frames count as evidence
+            again (a human who took every block away).
         view_margin: pixels along the image border within which a camera is not expected to
             see a block: the reported camera pose carries the arm's calibration error (1-2 cm
             at the table, 15-30 px), so near the border "should see" is not sure.
@@ -74,6 +77,7 @@ class SpatialConfig:
     spot_spacing: float = 0.03
     finger_room: float = 0.045
     view_margin: float = 30.0
+    blind_limit: float = 3.0
 
     def __post_init__(self) -> None:
         for name in (
@@ -93,6 +97,7 @@ class SpatialConfig:
             "stand_tolerance",
             "spot_spacing",
             "view_margin",
+            "blind_limit",
         ):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
@@ -155,6 +160,8 @@ class ArmBelief:
         status: the controller's goal status.
         held: the block it holds (None for none, or for something the node cannot name).
         held_offset: the held block's centre relative to the fingertip, when grasped.
+        blind_since: since when the camera has reported nothing while it should have seen two
+            or more blocks, or None.
     """
 
     arm: str
@@ -166,6 +173,7 @@ class ArmBelief:
     status: GoalStatus | None
     held: str | None = None
     held_offset: Position = (0.0, 0.0, 0.0)
+    blind_since: float | None = None
 
 
 @dataclass(frozen=True)

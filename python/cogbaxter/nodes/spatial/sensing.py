@@ -24,7 +24,8 @@ One update, for the reports of both controllers:
    expected but unreported for ``delete_after`` seconds is deleted. Blocks out of view or
    hidden (under or behind others) are kept: object permanence. A frame in which a camera
    reports nothing while it should see two or more blocks is taken as a blinded frame (a hand
-   over the lens, the lights out), not as evidence.
+   over the lens, the lights out), not as evidence, until such frames have lasted
+   ``blind_limit`` (a human took every block away).
 4. **Physics** runs for the time since the last update (the cycle's duration; one cycle when
    no time has passed, at most a second after a gap in the reports).
 5. **Abstraction** (:mod:`~cogbaxter.nodes.spatial.abstraction`) of the new poses.
@@ -225,6 +226,7 @@ class _Update:
             report.status,
             held,
             offset,
+            previous.blind_since if previous is not None else None,
         )
 
     def _grasped(self, report: ControllerReport) -> str | None:
@@ -329,8 +331,8 @@ class _Update:
         if not candidates:
             return
         expected = self.expected(camera.X_BaseCamera, camera.intrinsics, candidates)
-        blinded = not report.blocks and sum(expected) >= 2
         now = camera.capture_time
+        blinded = self._blinded(report.arm, not report.blocks and sum(expected) >= 2, now)
         for block, seen_expected in zip(candidates, expected, strict=True):
             record = self.blocks[block]
             if blinded:
@@ -346,6 +348,15 @@ class _Update:
                 self.blocks[block] = replace(record, missing=record.with_missing(report.arm, now))
             elif now - since >= self.cfg.delete_after:
                 self.delete(block)
+
+    def _blinded(self, arm: str, blank: bool, now: float) -> bool:
+        """Whether a blank frame (nothing reported, two or more blocks expected) is no evidence:
+        until blank frames have lasted ``blind_limit``."""
+        state = self.arms[arm]
+        since = (state.blind_since if state.blind_since is not None else now) if blank else None
+        if since != state.blind_since:
+            self.arms[arm] = replace(state, blind_since=since)
+        return since is not None and now - since < self.cfg.blind_limit
 
     def expected(
         self,
