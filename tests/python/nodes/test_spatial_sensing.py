@@ -271,3 +271,14 @@ def test_a_blank_view_is_no_evidence_until_it_has_lasted_the_blind_limit(ws) -> 
     b = run(ws, b, lambda t: [report("left", t)], 0.75)  # still nothing: both were taken
     assert set(b.poses) == set()
     assert b.time - start == pytest.approx(3.65)
+
+
+def test_a_block_deleted_under_a_pausing_hand_is_recalled_when_something_stands_on_it(ws) -> None:
+    p = on_table("left_table")
+    b = run(ws, fresh(ws), lambda t: [report("left", t, (seen("L", p, t),))], 0.3)
+    b = run(ws, b, lambda t: [report("left", t)], 0.8)  # a hand pauses over L: deleted
+    assert "L" not in b.poses
+    top = (p[0], p[1], p[2] + EDGE)
+    b = run(ws, b, lambda t: [report("left", t, (seen("T", top, t),))], 0.5)  # T put on it
+    assert b.facts == {("on", "T", "L"), ("on_table", "L", "left_table")}
+    assert b.blocks["L"].hidden  # inferred, not seen: a sighting elsewhere moves it

@@ -4,15 +4,20 @@ abstraction against world.truth.piles(), deletion timing, hands, unseen supports
 from __future__ import annotations
 
 import itertools
+import math
 from collections import Counter
 
+import numpy as np
 import pytest
 from report_maker import ALPHABET, ReportMaker
 
+from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
 from cogbaxter.nodes.spatial.sensing import sense
 from cogbaxter.world.cameras import CameraSettings
 from cogbaxter.world.human import EventKind, HumanEvent, HumanSettings
+from cogbaxter.world.layout import HOMES, TABLES
+from cogbaxter.world.records import JointTargets
 from cogbaxter.world.scenario import CalibrationSettings, Stack, WorldScenario
 from cogbaxter.world.simulation import BaxterWorld
 
@@ -31,17 +36,40 @@ def world_of(*stacks: Stack, human: HumanSettings | None = None, seed: int = 0) 
     )
 
 
-class Run:
-    """The world, the report maker and the node's belief, stepped together."""
+def look_joints(arm: str) -> np.ndarray:
+    """Joints that hold ``arm``'s hand 0.3 m over the shared table's near half, pointing down."""
+    x, y, z = TABLES["shared_table"].top_centre
+    side = 0.08 if arm == "left" else -0.08
+    result = IkSolver(baxter_chain(arm)).solve_top_down(
+        [x - 0.03, y + side, z + 0.30], math.pi, seed=list(HOMES[arm].joints)
+    )
+    assert result.ok, result.message
+    return result.q
 
-    def __init__(self, world: BaxterWorld, ws: Workspace) -> None:
+
+class Run:
+    """The world, the report maker and the node's belief, stepped together; with ``swing``,
+    the arms go between home and over the shared table every ``swing`` seconds (scripted
+    joint targets: the cameras sweep while blocks are seen, kept and deleted)."""
+
+    def __init__(self, world: BaxterWorld, ws: Workspace, swing: float | None = None) -> None:
         self.world = world
         self.ws = ws
         self.maker = ReportMaker(world, seed=world.scenario.seed)
         self.belief = SpatialBelief(ws.initial_state())
+        self.swing = swing
+        self.poses = (
+            {arm: (np.array(HOMES[arm].joints), look_joints(arm)) for arm in world.arms}
+            if swing
+            else {}
+        )
 
     def cycle(self) -> None:
-        self.world.step()
+        settings = []
+        if self.swing:
+            phase = int(self.world.time // self.swing) % 2
+            settings = [JointTargets.of(arm, q[phase]) for arm, q in self.poses.items()]
+        self.world.step(settings)
         self.belief = sense(self.ws, sorted(self.maker.reports(), key=lambda r: r.arm), self.belief)
 
     def run(self, seconds: float) -> None:
@@ -125,8 +153,8 @@ def test_a_block_removed_in_view_is_deleted_in_time_and_a_hand_deletes_nothing(w
     assert "A" in run.belief.poses
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
-def test_the_abstraction_agrees_with_the_truth(ws, seed) -> None:
+@pytest.mark.parametrize(("seed", "swing"), [(1, None), (2, None), (3, None), (4, 4.0)])
+def test_the_abstraction_agrees_with_the_truth(ws, seed, swing) -> None:
     human = HumanSettings(
         rates={
             EventKind.PUT: 0.08,
@@ -136,7 +164,9 @@ def test_the_abstraction_agrees_with_the_truth(ws, seed) -> None:
             EventKind.ADD: 0.03,
             EventKind.HAND: 0.1,
         },
-        tables=("left_table", "right_table"),
+        tables=("left_table", "right_table", "shared_table")
+        if swing
+        else ("left_table", "right_table"),
         seed=seed,
     )
     world = world_of(
@@ -147,18 +177,28 @@ def test_the_abstraction_agrees_with_the_truth(ws, seed) -> None:
         human=human,
         seed=seed,
     )
-    run = Run(world, ws)
+    run = Run(world, ws, swing)
     run.run(2.0)  # the towers' lower blocks are never seen: let the hidden ones be inferred
     last_change = 0.0
     previous = truth_facts(world)
     compared = agreed = 0
     kinds: Counter[str] = Counter()
+    # A block whose truth changed where no camera looked cannot be known until one sees it:
+    # it is left out from its change until a camera reports it again.
+    unseen_change: set[str] = set()
+    ever_reported: set[str] = set()
     while world.time < 45.0:
         run.cycle()
         now = truth_facts(world)
         if now != previous:
             last_change = world.time
+            unseen_change |= {f[1] for f in now ^ previous}
             previous = now
+        reported = {
+            b for counters in run.maker.persistence.values() for b, p in counters.items() if p == 4
+        }
+        unseen_change -= reported
+        ever_reported |= reported
         # Settled: 1 s after the last change of the piles or event, and after a hand has gone
         # (a hand pauses up to 2 s in front of a camera).
         if world.time - last_change < 1.0 or any(
@@ -166,12 +206,17 @@ def test_the_abstraction_agrees_with_the_truth(ws, seed) -> None:
             for e in world.truth.events
         ):
             continue
-        # Compare what is about blocks the robot has seen; a block on one it never saw (the
-        # lower blocks of the initial towers) rests on a hidden stand-in in the belief.
-        seen = {b for b, r in run.belief.blocks.items() if r.known}
-        on_unseen = {f[1] for f in now if f[0] == "on" and f[2] not in seen}
-        truth = {f for f in now if f[1] in seen and f[1] not in on_unseen}
-        mine = {f for f in belief_facts(run.belief) if f[1] in seen and f[1] not in on_unseen}
+        # Compare what is about blocks the robot has seen (a camera reported them: a block
+        # wrongly deleted still counts); a block on one it never saw there (the lower blocks
+        # of the initial towers, a block covered as soon as it was moved) rests on a hidden
+        # stand-in in the belief.
+        seen = {b for b in ever_reported if b in ALPHABET}
+        on_unseen = {
+            f[1] for f in now if f[0] == "on" and (f[2] not in seen or f[2] in unseen_change)
+        }
+        left_out = on_unseen | unseen_change
+        truth = {f for f in now if f[1] in seen and f[1] not in left_out}
+        mine = {f for f in belief_facts(run.belief) if f[1] in seen and f[1] not in left_out}
         compared += 1
         if truth == mine:
             agreed += 1
@@ -182,7 +227,8 @@ def test_the_abstraction_agrees_with_the_truth(ws, seed) -> None:
                 kinds[f"extra {f[0]}"] += 1
     rate = agreed / compared
     print(
-        f"seed {seed}: {agreed}/{compared} settled cycles agree ({100 * rate:.2f} %); "
+        f"seed {seed}{', arms swinging' if swing else ''}: {agreed}/{compared} settled cycles "
+        f"agree ({100 * rate:.2f} %); "
         f"disagreements by kind: {dict(kinds)}"
     )
     assert compared > 200

@@ -50,6 +50,9 @@ class SpatialConfig:
             for the put to count as standing.
         spot_spacing: spacing (m) of the candidate spots on a table.
         finger_room: clear distance (m) beside a put block needed for the open fingers.
+        recall_seconds: how long (s) a deleted letter's last place is remembered: a hidden
+            support inferred there within ``fuse_radius`` is taken to be that block (a hand
+            that paused over a block longer than ``delete_after`` got it deleted).
         blind_limit: how long (s) a camera may report nothing while it should see two or more
             blocks (a hand over the lens, the lights out) before its frames count as evidence
             again (a human who took every block away).
@@ -78,6 +81,7 @@ class SpatialConfig:
     finger_room: float = 0.045
     view_margin: float = 30.0
     blind_limit: float = 3.0
+    recall_seconds: float = 60.0
 
     def __post_init__(self) -> None:
         for name in (
@@ -98,6 +102,7 @@ class SpatialConfig:
             "spot_spacing",
             "view_margin",
             "blind_limit",
+            "recall_seconds",
         ):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
@@ -238,6 +243,7 @@ class SpatialBelief:
         failures: per arm, the failure of its current action, if any.
         time: the newest report time (s).
         next_id: the number in the next generated id.
+        deleted: per letter deleted lately, its last believed centre and when it was deleted.
     """
 
     state: SceneState
@@ -250,6 +256,9 @@ class SpatialBelief:
     failures: MappingProxyType[str, Failure] = field(default_factory=lambda: _frozen({}))
     time: float = 0.0
     next_id: int = 1
+    deleted: MappingProxyType[str, tuple[Position, float]] = field(
+        default_factory=lambda: _frozen({})
+    )
 
     def held(self, arm: str) -> str | None:
         """The block ``arm`` holds, or None."""

@@ -73,6 +73,8 @@ class _Update:
         self.blocks: dict[str, BlockBelief] = dict(belief.blocks)
         self.arms: dict[str, ArmBelief] = dict(belief.arms)
         self.next_id = belief.next_id
+        self.deleted: dict[str, tuple[Position, float]] = dict(belief.deleted)
+        self.now = belief.time
         self.belief = belief
         self.hands = [part for arm in workspace.arms for part in hand_parts(arm)]
         self._X = self.block_poses()
@@ -140,15 +142,19 @@ class _Update:
                 z_drop = top + edge / 2 + cfg.drop_gap
             elif abs(gap - count * edge) <= cfg.support_tolerance and hit.id != FLOOR:
                 for k in range(count):
-                    hidden = self.new_id("h")
+                    z_k = top + edge / 2 + k * edge
+                    recalled = self._recall((x, y, z_k))
+                    hidden = recalled if recalled is not None else self.new_id("h")
                     self.scene.add_block(
                         hidden,
-                        yaw_pose(x, y, top + edge / 2 + k * edge + cfg.drop_gap, yaw),
+                        yaw_pose(x, y, z_k + cfg.drop_gap, yaw),
                         size=edge,
                         mass=cfg.block_mass,
                         friction=cfg.block_friction,
                     )
-                    self.blocks[hidden] = BlockBelief(hidden, known=False, hidden=True)
+                    self.blocks[hidden] = BlockBelief(
+                        hidden, known=recalled is not None, hidden=True
+                    )
                 z_drop = top + edge / 2 + count * edge + cfg.drop_gap
             else:
                 pin = f"pin_{block}"
@@ -169,7 +175,21 @@ class _Update:
                 block, X, size=edge, mass=cfg.block_mass, friction=cfg.block_friction
             )
 
+    def _recall(self, p: Position) -> str | None:
+        """A letter deleted lately whose last place was ``p`` (it is probably still there)."""
+        for block, (q, when) in sorted(self.deleted.items()):
+            if block in self.blocks or self.now - when > self.cfg.recall_seconds:
+                continue
+            near = horizontal(p, q) <= self.cfg.fuse_radius
+            if near and abs(p[2] - q[2]) <= self.cfg.block_edge / 2:
+                del self.deleted[block]
+                return block
+        return None
+
     def delete(self, block: str) -> None:
+        record = self.blocks[block]
+        if record.known and self.scene.has(block):
+            self.deleted[block] = (self.position(block), self.now)
         self._X.pop(block, None)
         self._remove_pin(block)
         if self.scene.has(block):
@@ -286,6 +306,7 @@ class _Update:
                 if record.hidden or d > threshold:
                     placed = True
                     self.place(block, seen.position, seen.yaw, record)
+            self.deleted.pop(block, None)
             record = self.blocks[block]
             self.blocks[block] = replace(
                 record,
@@ -442,6 +463,7 @@ def sense(
         ValueError: for a report from an arm the node does not know.
     """
     update = _Update(workspace, belief)
+    update.now = max([belief.time, *(r.time for r in reports)])
     for report in reports:
         if report.arm not in workspace.arms:
             raise ValueError(
@@ -467,6 +489,13 @@ def sense(
         facts=facts,
         time=time,
         next_id=update.next_id,
+        deleted=MappingProxyType(
+            {
+                b: (p, t)
+                for b, (p, t) in update.deleted.items()
+                if time - t <= workspace.config.recall_seconds
+            }
+        ),
     )
 
 
