@@ -12,15 +12,17 @@ import pytest
 from report_maker import ALPHABET, ReportMaker
 
 from cogbaxter.kinematics import IkSolver, baxter_chain
+from cogbaxter.nodes.records import GoalState, GoalStatus, Pick
 from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
 from cogbaxter.nodes.spatial.sensing import sense
 from cogbaxter.world.cameras import CameraSettings
 from cogbaxter.world.human import EventKind, HumanEvent, HumanSettings
 from cogbaxter.world.layout import HOMES, TABLES
-from cogbaxter.world.records import JointTargets
+from cogbaxter.world.records import GripperCommand, JointTargets
 from cogbaxter.world.scenario import CalibrationSettings, Stack, WorldScenario
 from cogbaxter.world.simulation import BaxterWorld
 
+EDGE = 0.05
 CAMERA = CameraSettings(mode=(640, 400), rate=5.0, noise=0.0)  # frames are not used here
 
 
@@ -233,3 +235,50 @@ def test_the_abstraction_agrees_with_the_truth(ws, seed, swing) -> None:
     )
     assert compared > 200
     assert rate >= 0.99
+
+
+def test_a_block_carried_and_released_above_a_stack_lands_on_it_in_both(ws) -> None:
+    """The paper's example, in the world: the left arm (dead reckoning, no calibration error)
+    picks A, carries it over B and opens 2 cm above B's top; the node follows A in the
+    gripper and lets it fall in the mind's eye, where it lands on B as it does in the world."""
+    world = BaxterWorld(
+        WorldScenario(
+            stacks=(
+                Stack("left_table", "A", (0.34, 0.66), 0.0),
+                Stack("left_table", "B", (0.32, 0.80), 0.0),
+            ),
+            calibration=CalibrationSettings(miss=(0.0, 0.0)),
+            camera=CAMERA,
+        )
+    )
+    run = Run(world, ws)
+    run.run(0.5)
+    a = run.belief.poses["A"].position
+    pick = Pick("left", "A", a, 0.0)
+    solver = IkSolver(baxter_chain("left"))
+    top = -0.155
+
+    def go(p: tuple[float, float, float], close: bool, seconds: float) -> None:
+        q = solver.solve_top_down(list(p), math.pi, seed=world.reading("left").q).q
+        settings = [JointTargets.of("left", q), GripperCommand("left", close)]
+        for _ in range(round(seconds / world.cycle_period)):
+            world.step(settings)
+            reports = [
+                run.maker.report(arm, GoalStatus(pick, GoalState.RUNNING)) for arm in world.arms
+            ]
+            run.belief = sense(ws, reports, run.belief)
+
+    x, y = world.truth.block_pose("A")[:2, 3]
+    go((x, y, top + 0.11), False, 1.5)
+    go((x, y, top + 0.012), False, 1.0)
+    go((x, y, top + 0.012), True, 0.6)
+    assert world.truth.gripper("left").held == "A"
+    bx, by = world.truth.block_pose("B")[:2, 3]
+    go((bx, by, top + 0.16), True, 1.5)
+    assert ("holding", "left", "A") in run.belief.facts
+    assert abs(run.belief.poses["A"].position[2] - world.truth.block_pose("A")[2, 3]) < 0.01
+    go((bx, by, top + 2 * EDGE + 0.012 + 0.02), True, 1.2)  # A's bottom 2 cm above B's top
+    go((bx, by, top + 2 * EDGE + 0.012 + 0.02), False, 0.5)
+    go((bx, by, top + 0.25), False, 1.5)
+    assert world.truth.piles()["left_table"] == ["AB"]
+    assert {("on", "A", "B"), ("on_table", "B", "left_table")} <= run.belief.facts
