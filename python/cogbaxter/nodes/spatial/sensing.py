@@ -66,7 +66,7 @@ _GRASP_REACH = 0.06
 class _Update:
     """One sensing update in progress: mutable copies of the belief's parts and the scene."""
 
-    def __init__(self, workspace: Workspace, belief: SpatialBelief) -> None:
+    def __init__(self, workspace: Workspace, belief: SpatialBelief, now: float) -> None:
         self.ws = workspace
         self.cfg = workspace.config
         self.scene: Scene = workspace.load(belief)
@@ -74,7 +74,7 @@ class _Update:
         self.arms: dict[str, ArmBelief] = dict(belief.arms)
         self.next_id = belief.next_id
         self.deleted: dict[str, tuple[Position, float]] = dict(belief.deleted)
-        self.now = belief.time
+        self.now = now
         self.belief = belief
         self.hands = [part for arm in workspace.arms for part in hand_parts(arm)]
         self._X = self.block_poses()
@@ -462,8 +462,8 @@ def sense(
     Raises:
         ValueError: for a report from an arm the node does not know.
     """
-    update = _Update(workspace, belief)
-    update.now = max([belief.time, *(r.time for r in reports)])
+    time = max([belief.time, *(r.time for r in reports)])
+    update = _Update(workspace, belief, time)
     for report in reports:
         if report.arm not in workspace.arms:
             raise ValueError(
@@ -474,7 +474,6 @@ def sense(
     for report in reports:
         reported = update.sightings(report)
         update.deletions(report, reported)
-    time = max([belief.time, *(r.time for r in reports)])
     update.scene.step(_substeps(workspace, time - belief.time if belief.time > 0 else 0.0))
     poses = update.poses()
     held = {a.arm: a.held for a in update.arms.values() if a.held is not None}
