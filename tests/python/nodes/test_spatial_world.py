@@ -239,8 +239,9 @@ def test_the_abstraction_agrees_with_the_truth(ws, seed, swing) -> None:
 
 def test_a_block_carried_and_released_above_a_stack_lands_on_it_in_both(ws) -> None:
     """The paper's example, in the world: the left arm (dead reckoning, no calibration error)
-    picks A, carries it over B and opens 2 cm above B's top; the node follows A in the
-    gripper and lets it fall in the mind's eye, where it lands on B as it does in the world."""
+    picks A, carries it over B and opens with A's bottom about 7 cm above B's top; the
+    node follows A in the gripper and lets it fall in the mind's eye, where it lands on B as
+    it does in the world."""
     world = BaxterWorld(
         WorldScenario(
             stacks=(
@@ -277,7 +278,9 @@ def test_a_block_carried_and_released_above_a_stack_lands_on_it_in_both(ws) -> N
     go((bx, by, top + 0.16), True, 1.5)
     assert ("holding", "left", "A") in run.belief.facts
     assert abs(run.belief.poses["A"].position[2] - world.truth.block_pose("A")[2, 3]) < 0.01
-    go((bx, by, top + 2 * EDGE + 0.012 + 0.02), True, 1.2)  # A's bottom 2 cm above B's top
+    go((bx, by, top + 2 * EDGE + 0.012 + 0.02), True, 1.2)  # fingertips 3.2 cm above B's top
+    above = world.truth.block_pose("A")[2, 3] - EDGE / 2 - (top + EDGE)
+    assert 0.05 < above < 0.09, above  # A hangs about 7 cm above B when it is let go
     go((bx, by, top + 2 * EDGE + 0.012 + 0.02), False, 0.5)
     go((bx, by, top + 0.25), False, 1.5)
     assert world.truth.piles()["left_table"] == ["AB"]
