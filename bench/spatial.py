@@ -28,6 +28,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from cogbaxter.baxter.layout import HOMES, TABLE_TOP_Z, TABLES
 from cogbaxter.kinematics import baxter_chain
 from cogbaxter.nodes.records import CameraView, ControllerReport, GoalState, GoalStatus, SeenBlock
 from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
@@ -35,7 +36,6 @@ from cogbaxter.nodes.spatial.mind_scene import build_mind_scene
 from cogbaxter.nodes.spatial.prediction import predict_put
 from cogbaxter.nodes.spatial.sensing import sense
 from cogbaxter.spatial import GripperState, Scene
-from cogbaxter.world.layout import HOMES, TABLE_TOP_Z, TABLES
 
 EDGE = 0.05
 PERIOD = 0.05

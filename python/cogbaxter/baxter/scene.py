@@ -48,6 +48,15 @@ class BaxterScene:
     arms: Mapping[str, ArmBodies]
 
 
+def add_workspace(scene: Scene, tables: Iterable[Table]) -> None:
+    """Adds the floor (first, so that it is the snapshot's first row) and the tables, each one
+    box from the floor to its top: the static part of every scene of Baxter's workspace."""
+    X_Floor = yaw_pose(0.0, 0.0, FLOOR_Z - FLOOR_SIZE[2] / 2)
+    scene.add_table(FLOOR, X_Floor, size=list(FLOOR_SIZE), color=FLOOR_COLOR)
+    for table in tables:
+        scene.add_table(table.name, table.X_BaseBox, size=list(table.box_size))
+
+
 def build_scene(
     tables: Iterable[Table],
     joints: Mapping[str, ArrayLike],
@@ -68,10 +77,7 @@ def build_scene(
     if set(joints) != set(ARMS):
         raise ValueError(f"joints: expected the arms {ARMS}, got {tuple(joints)}")
     scene = Scene(config if config is not None else SceneConfig())
-    X_Floor = yaw_pose(0.0, 0.0, FLOOR_Z - FLOOR_SIZE[2] / 2)
-    scene.add_table(FLOOR, X_Floor, size=list(FLOOR_SIZE), color=FLOOR_COLOR)
-    for table in tables:
-        scene.add_table(table.name, table.X_BaseBox, size=list(table.box_size))
+    add_workspace(scene, tables)
     geometry = baxter_geometry()
     add_robot_bodies(scene, geometry, _PARKED)
     arms: dict[str, ArmBodies] = {}
@@ -102,4 +108,12 @@ def snapshot_boxes(snapshot: BoxScene, first_row: int = 0) -> vision.BoxScene:
     )
 
 
-__all__ = ["FLOOR", "FLOOR_COLOR", "FLOOR_SIZE", "BaxterScene", "build_scene", "snapshot_boxes"]
+__all__ = [
+    "FLOOR",
+    "FLOOR_COLOR",
+    "FLOOR_SIZE",
+    "BaxterScene",
+    "add_workspace",
+    "build_scene",
+    "snapshot_boxes",
+]

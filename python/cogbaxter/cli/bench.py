@@ -44,6 +44,11 @@ BENCHMARKS: dict[str, Benchmark] = {
             "bench/scenario_reading.py",
             "reading a scenario file against tomllib as its values grow",
         ),
+        Benchmark(
+            "spatial",
+            "bench/spatial.py",
+            "the Spatial node's sensing update and put prediction against bare physics",
+        ),
         Benchmark("stacking", "bench/stacking.py", "how tall a tower of 5 cm blocks stands"),
         Benchmark("tr_lips", "bench/tr_lips.py", "logical inferences per second of the TR engine"),
         Benchmark(

@@ -27,7 +27,7 @@ import numpy as np
 from cogbaxter.kinematics import baxter_chain
 from cogbaxter.nodes.records import CameraView, ControllerReport, GoalState, GoalStatus, SeenBlock
 from cogbaxter.spatial import ViewStatus
-from cogbaxter.world.simulation import BaxterWorld
+from cogbaxter.world import BaxterWorld
 
 ALPHABET = "ABCLTO"
 EDGE = 0.05

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from cogbaxter.baxter.layout import HOMES, TABLE_TOP_Z, TABLES
 from cogbaxter.kinematics import baxter_chain
 from cogbaxter.nodes.records import (
     CameraView,
@@ -17,7 +18,6 @@ from cogbaxter.nodes.records import (
     SeenBlock,
 )
 from cogbaxter.spatial import GripperState
-from cogbaxter.world.layout import HOMES, TABLE_TOP_Z, TABLES
 
 EDGE = 0.05
 INTRINSICS = (640.0, 400.0, 403.15, 403.94, 331.31, 205.82)

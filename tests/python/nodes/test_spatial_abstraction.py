@@ -5,10 +5,10 @@ from __future__ import annotations
 
 import pytest
 
+from cogbaxter.baxter.layout import TABLE_TOP_Z, TABLES
 from cogbaxter.nodes.spatial import SpatialConfig, Workspace
 from cogbaxter.nodes.spatial.abstraction import facts_of, supports
 from cogbaxter.nodes.spatial.belief import BlockPose
-from cogbaxter.world.layout import TABLE_TOP_Z, TABLES
 
 EDGE = 0.05
 

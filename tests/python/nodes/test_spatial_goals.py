@@ -7,6 +7,7 @@ import math
 import pytest
 from synthetic_reports import EDGE, holding, on_table, report, seen
 
+from cogbaxter.baxter.layout import HOMES, TABLES
 from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.nodes.records import GoalState, Home, Pick, Put
 from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace, percepts, spatial_node
@@ -14,7 +15,6 @@ from cogbaxter.nodes.spatial.goals import choose, spots
 from cogbaxter.nodes.spatial.node import GoalChoice
 from cogbaxter.nodes.spatial.prediction import predict_put
 from cogbaxter.nodes.spatial.sensing import sense
-from cogbaxter.world.layout import HOMES, TABLES
 
 PERIOD = 0.05
 A = on_table("left_table", dx=-0.06, dy=0.05)

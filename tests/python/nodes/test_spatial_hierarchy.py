@@ -27,11 +27,10 @@ from cogbaxter.nodes.records import Home, Pick
 from cogbaxter.nodes.spatial import PERCEPTS, SPATIAL, declared_in, percepts, spatial_node
 from cogbaxter.tr.node import TaskRequest, robotic_actions, tr_node
 from cogbaxter.tr.program import load_file
+from cogbaxter.world import BaxterWorld, CalibrationSettings, Stack, WorldScenario
 from cogbaxter.world.cameras import CameraSettings
-from cogbaxter.world.scenario import CalibrationSettings, Stack, WorldScenario
-from cogbaxter.world.simulation import BaxterWorld
 
-PROGRAM = Path(__file__).resolve().parents[3] / "python/cogbaxter/tr/programs/two_arm_towers.qlg"
+PROGRAM = Path(__file__).resolve().parents[3] / "python/cogbaxter/data/programs/two_arm_towers.qlg"
 
 
 def world_node(world: BaxterWorld) -> CognitiveNode:

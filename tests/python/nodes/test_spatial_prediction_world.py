@@ -16,13 +16,12 @@ import math
 import numpy as np
 from report_maker import ReportMaker
 
+from cogbaxter.baxter.placement import yaw_pose
 from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
 from cogbaxter.nodes.spatial.prediction import predict_put
 from cogbaxter.nodes.spatial.sensing import sense
+from cogbaxter.world import BaxterWorld, CalibrationSettings, Stack, WorldScenario
 from cogbaxter.world.cameras import CameraSettings
-from cogbaxter.world.placement import yaw_pose
-from cogbaxter.world.scenario import CalibrationSettings, Stack, WorldScenario
-from cogbaxter.world.simulation import BaxterWorld
 
 EDGE = 0.05
 SPOTS = ((0.32, 0.66), (0.32, 0.80), (0.36, 0.62))  # in the left camera's view from home

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from synthetic_reports import EDGE, HOME_CAMERA, holding, on_table, report, seen
 
+from cogbaxter.baxter.layout import TABLE_TOP_Z
 from cogbaxter.nodes.records import ControllerReport, Pick
 from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
 from cogbaxter.nodes.spatial.sensing import sense
 from cogbaxter.spatial import GripperState
-from cogbaxter.world.layout import TABLE_TOP_Z
 
 PERIOD = 0.05
 

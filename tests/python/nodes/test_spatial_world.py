@@ -11,16 +11,15 @@ import numpy as np
 import pytest
 from report_maker import ALPHABET, ReportMaker
 
+from cogbaxter.baxter.layout import HOMES, TABLES
+from cogbaxter.baxter.records import GripperCommand, JointTargets
 from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.nodes.records import GoalState, GoalStatus, Pick
 from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
 from cogbaxter.nodes.spatial.sensing import sense
+from cogbaxter.world import BaxterWorld, CalibrationSettings, Stack, WorldScenario
 from cogbaxter.world.cameras import CameraSettings
 from cogbaxter.world.human import EventKind, HumanEvent, HumanSettings
-from cogbaxter.world.layout import HOMES, TABLES
-from cogbaxter.world.records import GripperCommand, JointTargets
-from cogbaxter.world.scenario import CalibrationSettings, Stack, WorldScenario
-from cogbaxter.world.simulation import BaxterWorld
 
 EDGE = 0.05
 CAMERA = CameraSettings(mode=(640, 400), rate=5.0, noise=0.0)  # frames are not used here

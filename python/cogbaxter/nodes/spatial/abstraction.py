@@ -17,12 +17,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from cogbaxter.baxter.layout import FLOOR_Z, Table
 from cogbaxter.nodes.spatial.belief import BlockBelief, BlockPose, Fact, SpatialConfig
 from cogbaxter.nodes.spatial.geometry import horizontal
 from cogbaxter.nodes.spatial.mind_scene import FLOOR
 from cogbaxter.nodes.spatial.percepts import is_letter
 from cogbaxter.nodes.spatial.workspace import Workspace
-from cogbaxter.world.layout import FLOOR_Z, Table
 
 _MAX_TILT = 0.35
 """Tilt (rad) beyond which a block rests on nothing (it is falling or leaning)."""

@@ -37,6 +37,7 @@ from collections.abc import Iterable
 
 import numpy as np
 
+from cogbaxter.baxter.layout import reachable_tables
 from cogbaxter.nodes.records import Goal, GoalState, Home, Pick, Position, Put
 from cogbaxter.nodes.spatial.belief import (
     Action,
@@ -48,7 +49,6 @@ from cogbaxter.nodes.spatial.geometry import distance, horizontal
 from cogbaxter.nodes.spatial.prediction import predict_put
 from cogbaxter.nodes.spatial.workspace import Workspace
 from cogbaxter.spatial import GripperState, ViewStatus
-from cogbaxter.world.layout import reachable_tables
 
 PICK_ACTIONS = ("pickup",)
 PUT_ON_BLOCK = ("put_on_block",)

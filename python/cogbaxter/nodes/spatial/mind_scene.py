@@ -7,9 +7,11 @@ hide from the cameras what the real fingers and held block hide (the fingers han
 of the hand camera), so that a block behind them is not expected to be seen. Nothing here
 comes from the simulated world's ground truth.
 
-This builder calls :mod:`cogbaxter.spatial` the way the simulated world builds its own scene
-(floor first, then each table as one box from the floor to its top); it is to be replaced by
-the shared scene builder of the robot-knowledge package when that exists.
+The floor and tables are added by the same function as the simulated world's
+(:func:`cogbaxter.baxter.scene.add_workspace`). The robot's body is not: the simulated world's
+scene holds every link and spring-mounted, dynamic grippers posed from the true joints, while
+the mind's eye needs only what hides blocks from the cameras, posed from the reported
+fingertip, and must never push a believed block.
 """
 
 from __future__ import annotations
@@ -17,15 +19,11 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from cogbaxter.baxter.layout import FLOOR_Z, TABLES, Table
+from cogbaxter.baxter.placement import yaw_pose
+from cogbaxter.baxter.robot import WORLD_GRIPPER
+from cogbaxter.baxter.scene import FLOOR, add_workspace
 from cogbaxter.spatial import BodyKind, GripperState, Scene, SceneConfig
-from cogbaxter.world.layout import FLOOR_Z, TABLES, Table
-from cogbaxter.world.placement import yaw_pose
-from cogbaxter.world.robot import WORLD_GRIPPER
-
-FLOOR = "floor"
-"""The floor's id (as in the simulated world's scene)."""
-
-FLOOR_SIZE = (6.0, 6.0, 0.1)
 
 PARKED_Z = FLOOR_Z - 1.0
 """Height (m) at which an unused hand part waits, out of every view."""
@@ -80,9 +78,7 @@ def build_mind_scene(
         block_edge: the cubes' edge (the held block's box).
     """
     scene = Scene(config if config is not None else SceneConfig())
-    scene.add_table(FLOOR, yaw_pose(0.0, 0.0, FLOOR_Z - FLOOR_SIZE[2] / 2), size=list(FLOOR_SIZE))
-    for table in (tables if tables is not None else dict(TABLES)).values():
-        scene.add_table(table.name, table.X_BaseBox, size=list(table.box_size))
+    add_workspace(scene, (tables if tables is not None else dict(TABLES)).values())
     finger = WORLD_GRIPPER.finger_size
     for k, arm in enumerate(arms):
         for j, (part, size) in enumerate(

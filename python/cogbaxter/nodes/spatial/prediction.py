@@ -15,12 +15,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from cogbaxter.baxter.placement import yaw_pose
 from cogbaxter.nodes.records import Position
 from cogbaxter.nodes.spatial.belief import SpatialBelief
 from cogbaxter.nodes.spatial.geometry import block_pose_of, distance
 from cogbaxter.nodes.spatial.workspace import Workspace
 from cogbaxter.spatial import BodyKind, Scene
-from cogbaxter.world.placement import yaw_pose
 
 _STILL = 5e-4
 """Largest motion (m) over one cycle of every block for the scene to count as still."""

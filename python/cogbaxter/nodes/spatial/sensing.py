@@ -39,6 +39,7 @@ from types import MappingProxyType
 import numpy as np
 from numpy.typing import NDArray
 
+from cogbaxter.baxter.placement import yaw_pose
 from cogbaxter.kinematics import IkSolver
 from cogbaxter.nodes.records import ControllerReport, Pick, Position, SeenBlock, fold_yaw
 from cogbaxter.nodes.spatial.abstraction import abstract
@@ -52,7 +53,6 @@ from cogbaxter.nodes.spatial.geometry import block_poses, distance, horizontal
 from cogbaxter.nodes.spatial.mind_scene import FLOOR, finger_gap, hand_parts, hand_poses
 from cogbaxter.nodes.spatial.workspace import Workspace
 from cogbaxter.spatial import BodyKind, CameraIntrinsics, GripperState, Scene, ViewStatus
-from cogbaxter.world.placement import yaw_pose
 
 _TOP_POINTS = np.array(
     [[0.0, 0.0], [0.35, 0.35], [0.35, -0.35], [-0.35, 0.35], [-0.35, -0.35]], dtype=np.float64

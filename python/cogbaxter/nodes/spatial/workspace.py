@@ -13,12 +13,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from cogbaxter.baxter.layout import HOMES, TABLES, Table
 from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.nodes.spatial.belief import SpatialBelief, SpatialConfig
 from cogbaxter.nodes.spatial.mind_scene import build_mind_scene
 from cogbaxter.spatial import CameraIntrinsics, Scene, SceneConfig, SceneState
 from cogbaxter.vision import CameraModel
-from cogbaxter.world.layout import HOMES, TABLES, Table
 
 
 class Workspace:
