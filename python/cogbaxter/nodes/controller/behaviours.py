@@ -1,0 +1,403 @@
+"""The Controller's behaviours: home, pick, put and look, as stages advanced cycle by cycle.
+
+:func:`Behaviours.step` is the heart of every policy π_goal: from the belief (which holds the
+goal's :class:`~cogbaxter.nodes.controller.belief.Progress`) it computes the next progress,
+whose joint targets and gripper command are the policy's actions; the action update γ stores
+it. Nothing else carries state from one cycle to the next.
+
+Stages (each with a limit in simulated time, :data:`STAGE_LIMITS`):
+
+- home: ``move`` to the arm's home pose, then done.
+- pick: ``approach`` (above the believed position, gripper open), ``servo`` (correct the aim
+  by the block's position relative to the fingertips in the camera image until within
+  tolerance), ``descend``, ``grasp`` (close; HOLDING goes on, CLOSED_EMPTY goes to ``retry``
+  from above, a bounded number of times), ``lift``, ``home``.
+- put: ``carry`` (above the target), ``lower`` (step down until the effort shows contact),
+  ``release`` (open), ``retreat`` (up), ``home``.
+- look: ``move`` the camera over the place, then done once a few frames were taken there.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import replace
+from types import MappingProxyType
+from typing import Any
+
+from cogbaxter.nodes.controller.belief import ControllerBelief, Progress
+from cogbaxter.nodes.controller.motion import Motion, arrived, tip_yaw
+from cogbaxter.nodes.controller.perception import FrameView
+from cogbaxter.nodes.controller.persistence import Sighting
+from cogbaxter.nodes.records import Goal, GoalState, Home, Look, Pick, Position, Put, fold_yaw
+from cogbaxter.spatial import GripperState
+from cogbaxter.world.layout import HOMES
+
+EDGE = 0.05
+"""The blocks' edge (m)."""
+
+GRASP_DEPTH = 0.013
+"""Fingertips this far below a block's centre to grasp it (12 mm above the table for a block
+on it): the fingers hold the block's lower half."""
+
+SERVO_CLEARANCE = 0.04
+"""Height of the fingertips above a block's top while servoing on it (m)."""
+
+LIFT = 0.15
+"""Height (m) a picked block is lifted by before going home."""
+
+CARRY_CLEARANCE = 0.05
+"""Height of the held block's bottom above its target before the put-down (m)."""
+
+LOWER_STEP = 0.003
+"""Per cycle descent of the aim while putting down (m): 6 cm/s at 20 Hz."""
+
+CONTACT = 3.0
+"""Rise of the vertical effort over its free-air level that means contact (N); the reading
+noise is 0.2 N."""
+
+NO_CONTACT_DEPTH = 0.025
+"""How far below the expected contact the put-down may go before it is a failure (m)."""
+
+LOOK_HEIGHT = 0.40
+"""Height of the camera above a looked-at place (m)."""
+
+LOOK_FRAMES = 5
+"""Frames to take at a looked-at place before the look is done (more than persistence needs)."""
+
+SERVO_TOLERANCE = 0.0015
+"""Servoing ends when the block is this close to the fingertips, horizontally (m)."""
+
+SERVO_YAW_TOLERANCE = math.radians(1.5)
+"""... and this close in yaw (rad)."""
+
+SERVO_GAIN = 1.0
+"""Fraction of the measured error corrected per servo step."""
+
+LOST_LIMIT = 1.0
+"""Seconds the target may go unseen while servoing before the pick fails."""
+
+MATCH = 0.05
+"""Farthest (m) a sighting may be from the aim to be taken for the target."""
+
+MAX_ATTEMPTS = 3
+"""Grasp attempts before a pick fails."""
+
+STAGE_LIMITS = MappingProxyType(
+    {
+        "move": 8.0,
+        "approach": 8.0,
+        "servo": 6.0,
+        "descend": 4.0,
+        "grasp": 2.0,
+        "retry": 4.0,
+        "lift": 4.0,
+        "home": 8.0,
+        "carry": 8.0,
+        "lower": 6.0,
+        "release": 2.0,
+        "retreat": 4.0,
+    }
+)
+"""Simulated seconds each stage may take before the goal fails."""
+
+RELEASE_TIME = 0.4
+"""Seconds the fingers are given to open before the arm moves away."""
+
+GRIP_TIME = 0.2
+"""Seconds after the close command before the gripper's state is judged."""
+
+SETTLE = 0.1
+"""Seconds the arm rests above a put-down target before the free-air effort is read."""
+
+RETREAT = 0.08
+"""Height (m) the open gripper rises by after a put-down."""
+
+FRAME_RATE = 20.0
+"""The hand cameras' frame rate (Hz), for counting frames taken at a place."""
+
+Stage = Callable[[Any, Progress, ControllerBelief], Progress]
+"""A stage's step: (goal, progress, belief) -> progress."""
+
+
+class Behaviours:
+    """The stages of every goal, for one arm.
+
+    Args:
+        arm: ``left`` or ``right``.
+        servo: pick by visual servoing (True) or by dead reckoning from the believed position.
+    """
+
+    def __init__(self, arm: str, servo: bool = True) -> None:
+        self.arm = arm
+        self.servo = servo
+        self.motion = Motion(arm)
+        home = HOMES[arm]
+        self.home_aim: Position = home.p_BaseGripper
+        self.home_yaw = home.yaw
+        self._stages = self._stage_table()
+
+    # -- the step -------------------------------------------------------------------------
+
+    def step(self, goal: Goal | None, belief: ControllerBelief) -> Progress:
+        """The progress after this cycle, for ``goal`` (None: hold still)."""
+        p = belief.progress
+        reading = belief.reading
+        if reading is None or goal is None:
+            return p
+        now = reading.time
+        if p.goal != goal:
+            p = self._start(goal, self._fresh(goal, p, now), belief)
+        if p.state is not GoalState.RUNNING:
+            return p
+        if p.q_target is not None and p.arrived is None and arrived(reading.joints, p.q_target):
+            p = replace(p, arrived=now)
+        limit = STAGE_LIMITS[p.stage]
+        if now - p.since > limit:
+            return self._fail(p, f"{p.stage} took longer than {limit:g} s")
+        return self._stages[type(goal), p.stage](goal, p, belief)
+
+    def _stage_table(self) -> dict[tuple[type, str], Stage]:
+        return {
+            (Home, "move"): self._done_on_arrival,
+            (Look, "move"): self._look,
+            (Pick, "approach"): self._approach,
+            (Pick, "servo"): self._servo,
+            (Pick, "descend"): self._descended,
+            (Pick, "grasp"): self._grasp,
+            (Pick, "retry"): self._retry,
+            (Pick, "lift"): self._holding(self._home_on_arrival),
+            (Pick, "home"): self._holding(self._done_on_arrival),
+            (Put, "carry"): self._holding(self._carry),
+            (Put, "lower"): self._holding(self._lower),
+            (Put, "release"): self._release,
+            (Put, "retreat"): self._home_on_arrival,
+            (Put, "home"): self._done_on_arrival,
+        }
+
+    # -- helpers --------------------------------------------------------------------------
+
+    @staticmethod
+    def _fresh(goal: Goal, p: Progress, now: float) -> Progress:
+        """A new goal's progress; the arm's pose, gripper and hand-eye offset carry over."""
+        return Progress(
+            goal=goal,
+            state=GoalState.RUNNING,
+            since=now,
+            offset=p.offset,
+            close=p.close,
+            q_target=p.q_target,
+            aim=p.aim,
+            yaw=p.yaw,
+        )
+
+    @staticmethod
+    def _fail(p: Progress, reason: str) -> Progress:
+        return replace(p, state=GoalState.FAILED, reason=reason)
+
+    @staticmethod
+    def _stage(p: Progress, stage: str, now: float) -> Progress:
+        return replace(p, stage=stage, since=now)
+
+    def _move(
+        self,
+        p: Progress,
+        belief: ControllerBelief,
+        aim: Position,
+        yaw: float,
+        *,
+        symmetric: bool = False,
+    ) -> Progress:
+        """Drives to ``aim``; an unreachable aim fails the goal at once."""
+        assert belief.reading is not None
+        result = self.motion.solve(aim, yaw, belief.reading.joints, symmetric)
+        if not result.ok:
+            return self._fail(
+                p,
+                f"unreachable: fingertips at ({aim[0]:.3f}, {aim[1]:.3f}, {aim[2]:.3f}): "
+                f"{result.status.value} {result.message}".rstrip(),
+            )
+        chosen = tip_yaw(result.X_BaseTarget)
+        q = tuple(float(v) for v in result.q)
+        return replace(p, aim=aim, yaw=chosen, q_target=q, arrived=None)
+
+    @staticmethod
+    def _settled(p: Progress, view: FrameView | None) -> bool:
+        """Whether the arm has arrived and a frame taken since then has been processed."""
+        return p.arrived is not None and view is not None and view.capture_time >= p.arrived
+
+    def _holding(self, stage: Stage) -> Stage:
+        """``stage``, failing the goal if the gripper no longer holds the block."""
+
+        def checked(goal: Any, p: Progress, belief: ControllerBelief) -> Progress:
+            assert belief.reading is not None
+            if belief.reading.gripper is not GripperState.HOLDING:
+                return self._fail(p, "block dropped in transit")
+            return stage(goal, p, belief)
+
+        return checked
+
+    def _start(self, goal: Goal, p: Progress, belief: ControllerBelief) -> Progress:
+        now = belief.time
+        if isinstance(goal, Home):
+            return self._move(self._stage(p, "move", now), belief, self.home_aim, self.home_yaw)
+        if isinstance(goal, Look):
+            aim = self.motion.camera_over(goal.position, LOOK_HEIGHT, self.home_yaw)
+            return self._move(self._stage(p, "move", now), belief, aim, self.home_yaw)
+        if isinstance(goal, Pick):
+            return self._start_pick(goal, p, belief)
+        return self._start_put(goal, p, belief)
+
+    def _done_on_arrival(self, goal: Any, p: Progress, belief: ControllerBelief) -> Progress:
+        return replace(p, state=GoalState.SUCCEEDED) if p.arrived is not None else p
+
+    def _home_on_arrival(self, goal: Any, p: Progress, belief: ControllerBelief) -> Progress:
+        if p.arrived is None:
+            return p
+        p = self._stage(p, "home", belief.time)
+        return self._move(p, belief, self.home_aim, self.home_yaw)
+
+    def _look(self, goal: Any, p: Progress, belief: ControllerBelief) -> Progress:
+        view = belief.view
+        if p.arrived is None or view is None:
+            return p
+        if view.capture_time < p.arrived:
+            return p
+        frames = 1 + int((view.capture_time - p.arrived) * FRAME_RATE + 1e-6)
+        if frames >= LOOK_FRAMES:
+            return replace(p, state=GoalState.SUCCEEDED, stage="move")
+        return p
+
+    # -- pick -----------------------------------------------------------------------------
+
+    def _start_pick(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
+        if not valid_block_name(goal.block):
+            return self._fail(
+                self._stage(p, "approach", belief.time), f"unknown block {goal.block!r}"
+            )
+        assert belief.reading is not None
+        if belief.reading.gripper is GripperState.HOLDING:
+            return self._fail(self._stage(p, "approach", belief.time), "already holding a block")
+        x, y, z = goal.position
+        p = replace(self._stage(p, "approach", belief.time), close=False, attempts=1)
+        aim = (x, y, z + EDGE / 2 + SERVO_CLEARANCE)
+        return self._move(p, belief, aim, goal.yaw, symmetric=True)
+
+    def _target(self, goal: Pick, p: Progress, view: FrameView) -> Sighting | None:
+        assert p.aim is not None
+        best, best_d = None, MATCH
+        known = not goal.block.startswith("?")
+        for s in view.sightings:
+            if (s.letter == goal.block) if known else s.letter is None:
+                d = math.dist(s.position[:2], p.aim[:2])
+                if d <= best_d:
+                    best, best_d = s, d
+        return best
+
+    def _approach(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
+        if p.arrived is None:
+            return p
+        if self.servo:
+            return self._stage(p, "servo", belief.time)
+        return self._descend(p, belief, goal.position[2])
+
+    def _descend(self, p: Progress, belief: ControllerBelief, z: float) -> Progress:
+        assert p.aim is not None
+        p = self._stage(p, "descend", belief.time)
+        return self._move(p, belief, (p.aim[0], p.aim[1], z - GRASP_DEPTH), p.yaw)
+
+    def _servo(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
+        view = belief.view
+        if not self._settled(p, view):
+            return p
+        assert view is not None and p.aim is not None
+        target = self._target(goal, p, view)
+        now = belief.time
+        if target is None:
+            lost = p.lost_since if p.lost_since is not None else view.capture_time
+            if now - lost > LOST_LIMIT:
+                return self._fail(p, f"target {goal.block} lost from view")
+            return replace(p, lost_since=lost)
+        # Block and fingertips placed by the same joints: the calibration error cancels.
+        tip = view.X_BaseTip[:3, 3]
+        ex = target.position[0] - float(tip[0])
+        ey = target.position[1] - float(tip[1])
+        yaw = tip_yaw(view.X_BaseTip)
+        eyaw = fold_yaw(target.yaw - yaw)
+        error = math.hypot(ex, ey)
+        p = replace(p, servo_error=error, lost_since=None)
+        aim = (float(tip[0]) + SERVO_GAIN * ex, float(tip[1]) + SERVO_GAIN * ey, p.aim[2])
+        if error <= SERVO_TOLERANCE and abs(eyaw) <= SERVO_YAW_TOLERANCE:
+            return self._descend(replace(p, aim=aim), belief, goal.position[2])
+        return self._move(p, belief, aim, yaw + SERVO_GAIN * eyaw)
+
+    def _descended(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
+        if p.arrived is None:
+            return p
+        return replace(self._stage(p, "grasp", belief.time), close=True)
+
+    def _grasp(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
+        reading = belief.reading
+        assert reading is not None and p.aim is not None
+        now = reading.time
+        if now - p.since < GRIP_TIME or reading.gripper is GripperState.MOVING:
+            return p
+        if reading.gripper is GripperState.HOLDING:
+            x, y, _ = goal.position
+            offset = (x - p.aim[0], y - p.aim[1]) if self.servo else p.offset
+            p = replace(self._stage(p, "lift", now), offset=offset)
+            return self._move(p, belief, (p.aim[0], p.aim[1], p.aim[2] + LIFT), p.yaw)
+        if p.attempts >= MAX_ATTEMPTS:
+            return self._fail(p, f"grasp closed on nothing ({p.attempts} attempts)")
+        p = replace(self._stage(p, "retry", now), close=False, attempts=p.attempts + 1)
+        above = (p.aim[0], p.aim[1], goal.position[2] + EDGE / 2 + SERVO_CLEARANCE)
+        return self._move(p, belief, above, p.yaw)
+
+    def _retry(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
+        assert belief.reading is not None
+        if p.arrived is None or belief.reading.gripper is not GripperState.OPEN:
+            return p
+        return self._approach(goal, p, belief)
+
+    # -- put ------------------------------------------------------------------------------
+
+    def _start_put(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        assert belief.reading is not None
+        if belief.reading.gripper is not GripperState.HOLDING:
+            return self._fail(self._stage(p, "carry", belief.time), "not holding a block")
+        x, y, z = goal.position
+        dx, dy = p.offset
+        p = self._stage(p, "carry", belief.time)
+        aim = (x - dx, y - dy, z - GRASP_DEPTH + CARRY_CLEARANCE)
+        return self._move(p, belief, aim, goal.yaw, symmetric=True)
+
+    def _carry(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        assert belief.reading is not None
+        if p.arrived is None or belief.time - p.arrived < SETTLE:
+            return p
+        return replace(self._stage(p, "lower", belief.time), free_effort=belief.reading.effort[2])
+
+    def _lower(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        assert belief.reading is not None and p.aim is not None
+        if belief.reading.effort[2] - p.free_effort > CONTACT:
+            return replace(self._stage(p, "release", belief.time), close=False)
+        if p.aim[2] < goal.position[2] - GRASP_DEPTH - NO_CONTACT_DEPTH:
+            return self._fail(p, "no contact where the put-down expected it")
+        return self._move(p, belief, (p.aim[0], p.aim[1], p.aim[2] - LOWER_STEP), p.yaw)
+
+    def _release(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        assert p.aim is not None
+        if belief.time - p.since < RELEASE_TIME:
+            return p
+        p = self._stage(p, "retreat", belief.time)
+        return self._move(p, belief, (p.aim[0], p.aim[1], p.aim[2] + RETREAT), p.yaw)
+
+
+def valid_block_name(name: str) -> bool:
+    """A letter, or a generated id ``?n``."""
+    if len(name) == 1 and name.isalpha() and name.isupper():
+        return True
+    return name.startswith("?") and name[1:].isdigit()
+
+
+__all__ = ["EDGE", "MAX_ATTEMPTS", "STAGE_LIMITS", "Behaviours", "valid_block_name"]
