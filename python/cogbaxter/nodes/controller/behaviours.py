@@ -12,7 +12,9 @@ Stages (each with a limit in simulated time, :data:`STAGE_LIMITS`):
   by the block's position relative to the fingertips in the camera image until within
   tolerance), ``descend``, ``grasp`` (close; HOLDING goes on, CLOSED_EMPTY goes to ``retry``
   from above, a bounded number of times), ``lift``, ``home``.
-- put: ``carry`` (above the target), ``lower`` (step down until the effort shows contact),
+- put: ``carry`` (above the target; for a put on a block, beside it), ``centre`` (place the
+  block below by the camera) and ``over`` (move over it), ``lower`` (step down until the
+  effort shows contact),
   ``release`` (open), ``retreat`` (up), ``home``.
 - look: ``move`` the camera over the place, then done once a few frames were taken there.
 """
@@ -36,7 +38,7 @@ from cogbaxter.world.layout import HOMES
 EDGE = 0.05
 """The blocks' edge (m)."""
 
-GRASP_DEPTH = 0.013
+GRASP_DEPTH = 0.019
 """Fingertips this far below a block's centre to grasp it (12 mm above the table for a block
 on it): the fingers hold the block's lower half."""
 
@@ -49,12 +51,19 @@ LIFT = 0.15
 CARRY_CLEARANCE = 0.05
 """Height of the held block's bottom above its target before the put-down (m)."""
 
+BESIDE = 0.03
+"""How far beyond the camera's axis the block below is seen before a put-down on it (m)."""
+
 LOWER_STEP = 0.003
 """Per cycle descent of the aim while putting down (m): 6 cm/s at 20 Hz."""
 
 CONTACT = 3.0
 """Rise of the vertical effort over its free-air level that means contact (N); the reading
 noise is 0.2 N."""
+
+LOOSE_HEIGHT = 0.015
+"""Height (m) above the expected contact below which a block loosening in the fingers while
+putting down counts as contact, not a drop."""
 
 NO_CONTACT_DEPTH = 0.025
 """How far below the expected contact the put-down may go before it is a failure (m)."""
@@ -94,6 +103,8 @@ STAGE_LIMITS = MappingProxyType(
         "lift": 4.0,
         "home": 8.0,
         "carry": 8.0,
+        "centre": 3.0,
+        "over": 4.0,
         "lower": 6.0,
         "release": 2.0,
         "retreat": 4.0,
@@ -169,7 +180,9 @@ class Behaviours:
             (Pick, "lift"): self._holding(self._home_on_arrival),
             (Pick, "home"): self._holding(self._done_on_arrival),
             (Put, "carry"): self._holding(self._carry),
-            (Put, "lower"): self._holding(self._lower),
+            (Put, "centre"): self._holding(self._centre),
+            (Put, "over"): self._holding(self._carry),
+            (Put, "lower"): self._lower,
             (Put, "release"): self._release,
             (Put, "retreat"): self._home_on_arrival,
             (Put, "home"): self._done_on_arrival,
@@ -366,22 +379,70 @@ class Behaviours:
         if belief.reading.gripper is not GripperState.HOLDING:
             return self._fail(self._stage(p, "carry", belief.time), "not holding a block")
         x, y, z = goal.position
-        dx, dy = p.offset
         p = self._stage(p, "carry", belief.time)
-        aim = (x - dx, y - dy, z - GRASP_DEPTH + CARRY_CLEARANCE)
-        return self._move(p, belief, aim, goal.yaw, symmetric=True)
+        height = z - GRASP_DEPTH + CARRY_CLEARANCE
+        if goal.on is not None and self.servo:
+            # The quarter turn of the yaw the arm will put the block down at decides which
+            # side of the block below the camera is on.
+            over = self._move(p, belief, (x, y, height), goal.yaw, symmetric=True)
+            if over.state is GoalState.FAILED:
+                return over
+            return self._move(p, belief, self._beside(goal, height, over.yaw), over.yaw)
+        dx, dy = p.offset
+        return self._move(p, belief, (x - dx, y - dy, height), goal.yaw, symmetric=True)
+
+    def _beside(self, goal: Put, height: float, yaw: float) -> Position:
+        """Fingertips beside the block below at ``yaw``, so that the camera sees it past the
+        held block: the block :data:`BESIDE` beyond the camera's axis, away from the fingers."""
+        c, s = math.cos(yaw), math.sin(yaw)
+        cx = c * self.motion.p_TipCamera[0] + s * self.motion.p_TipCamera[1]
+        cy = s * self.motion.p_TipCamera[0] - c * self.motion.p_TipCamera[1]
+        norm = math.hypot(cx, cy)
+        k = 1.0 + BESIDE / norm
+        return (goal.position[0] - k * cx, goal.position[1] - k * cy, height)
 
     def _carry(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
         assert belief.reading is not None
         if p.arrived is None or belief.time - p.arrived < SETTLE:
             return p
+        if p.stage == "carry" and goal.on is not None and self.servo:
+            return self._stage(p, "centre", belief.time)
         return replace(self._stage(p, "lower", belief.time), free_effort=belief.reading.effort[2])
+
+    def _centre(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        """Places the block below by the camera, seen from beside it, and moves over it."""
+        view = belief.view
+        if not self._settled(p, view):
+            return p
+        assert view is not None and p.aim is not None
+        below = None
+        best = MATCH
+        for s in view.sightings:
+            if s.letter == goal.on or (s.letter is None and goal.on.startswith("?")):
+                d = math.dist(s.position[:2], goal.position[:2])
+                if d <= best:
+                    below, best = s, d
+        if below is None:
+            lost = p.lost_since if p.lost_since is not None else view.capture_time
+            if belief.time - lost > LOST_LIMIT:
+                return self._fail(p, f"block {goal.on} to put on not in view")
+            return replace(p, lost_since=lost)
+        p = replace(self._stage(p, "over", belief.time), lost_since=None)
+        aim = (below.position[0], below.position[1], p.aim[2])
+        return self._move(p, belief, aim, below.yaw, symmetric=True)
 
     def _lower(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
         assert belief.reading is not None and p.aim is not None
-        if belief.reading.effort[2] - p.free_effort > CONTACT:
+        contact_z = goal.position[2] - GRASP_DEPTH
+        pushed = belief.reading.effort[2] - p.free_effort > CONTACT
+        # Meeting the support can shift the block in the fingers, which then no longer
+        # report holding it: near the expected contact that is contact, higher up a drop.
+        loose = belief.reading.gripper is not GripperState.HOLDING
+        if loose and p.aim[2] > contact_z + LOOSE_HEIGHT:
+            return self._fail(p, "block dropped in transit")
+        if pushed or loose:
             return replace(self._stage(p, "release", belief.time), close=False)
-        if p.aim[2] < goal.position[2] - GRASP_DEPTH - NO_CONTACT_DEPTH:
+        if p.aim[2] < contact_z - NO_CONTACT_DEPTH:
             return self._fail(p, "no contact where the put-down expected it")
         return self._move(p, belief, (p.aim[0], p.aim[1], p.aim[2] - LOWER_STEP), p.yaw)
 
