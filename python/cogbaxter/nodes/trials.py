@@ -25,7 +25,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from cogbaxter.hierarchy import ActiveHierarchy
+from cogbaxter.hierarchy import ActiveHierarchy, update
+from cogbaxter.kinematics import baxter_chain
 from cogbaxter.nodes.records import (
     ControllerReport,
     Goal,
@@ -75,6 +76,9 @@ class TrialResult:
         yaw_error: its yaw difference modulo 90° (rad).
         seconds: simulated time of the pick and the put, home to home.
         on_block: whether the goal was on another block.
+        motion_seconds: the least time the arm's velocity limits allow for the joint-space
+            path commanded over those goals (each straight segment at the slowest joint's
+            limit).
         statuses: the goals' outcomes.
     """
 
@@ -87,6 +91,7 @@ class TrialResult:
     yaw_error: float
     seconds: float
     on_block: bool
+    motion_seconds: float = math.nan
     statuses: tuple[GoalStatus, ...] = field(default=(), repr=False)
 
 
@@ -146,47 +151,46 @@ def _as_seen(x: ActiveHierarchy, world: BaxterWorld, arm: str, p_true: Any) -> t
     return (float(p[0]), float(p[1]), float(p[2]))
 
 
-def run_trial(seed: int, arm: str, servo: bool = True) -> TrialResult:
-    """Runs trial ``seed`` for ``arm`` (see the module's description)."""
-    scenario, ask = trial_scenario(seed, arm)
-    world = BaxterWorld(scenario)
-
-    def result(success: bool, reason: str, **kw: Any) -> TrialResult:
-        kw.setdefault("position_error", math.nan)
-        kw.setdefault("yaw_error", math.nan)
-        kw.setdefault("seconds", math.nan)
-        return TrialResult(seed, arm, servo, success, reason, on_block=ask["on_block"], **kw)
-
+def _goals(world: BaxterWorld, arm: str, ask: dict[str, Any]) -> list[Goal] | str:
+    """The pick and put goals, as the Spatial node would give them, or why there are none."""
     x, report = _look(world, arm, world.truth.block_pose("A")[:3, 3])
     a = _seen(report, "A")
     if a is None:
-        return result(False, "the block to pick was not seen")
+        return "the block to pick was not seen"
     if ask["on_block"]:
         x, report = _look(world, arm, world.truth.block_pose("B")[:3, 3])
         b = _seen(report, "B")
         if b is None:
-            return result(False, "the block to put on was not seen")
+            return "the block to put on was not seen"
         put: Goal = Put(arm, (b.position[0], b.position[1], b.position[2] + EDGE), b.yaw, on="B")
     else:
         x, _ = _look(world, arm, np.array(ask["spot"]))
         put = Put(arm, _as_seen(x, world, arm, ask["spot"]), ask["yaw"])
-    goals = [Pick(arm, "A", a.position, a.yaw), put]
+    return [Pick(arm, "A", a.position, a.yaw), put]
+
+
+def _execute(
+    world: BaxterWorld, arm: str, goals: list[Goal], servo: bool
+) -> tuple[tuple[GoalStatus, ...], float, float]:
+    """Runs the goals; returns their outcomes, the simulated seconds they took and the least
+    time the velocity limits allow for the joint path commanded."""
     hierarchy, script = scripted_hierarchy(world, {arm: goals}, servo=servo)
     start = world.time
-    x, belief = run_script(ActiveHierarchy.initial(hierarchy), script, world, TRIAL_LIMIT)
-    seconds = world.time - start
-    statuses = belief.done(arm)
-    failed = [s for s in statuses if s.state is GoalState.FAILED]
-    if failed:
-        s = failed[0]
-        return result(
-            False,
-            f"{type(s.goal).__name__.lower()}: {s.stage}: {s.reason}",
-            statuses=statuses,
-            seconds=seconds,
-        )
-    if len(statuses) < len(goals):
-        return result(False, "the goals did not finish in time", statuses=statuses)
+    x = ActiveHierarchy.initial(hierarchy)
+    path = [world.reading(arm).joints]
+    while world.time < start + TRIAL_LIMIT and not script.finished(x.belief(SCRIPT)):
+        x = update(x)
+        commanded = x.belief(f"{arm}_controller").commanded
+        if commanded is not None and commanded != path[-1]:
+            path.append(commanded)
+    velocity = baxter_chain(arm).velocity_limits
+    steps = np.abs(np.diff(np.array(path), axis=0)) / velocity
+    motion = float(steps.max(axis=1).sum()) if len(path) > 1 else 0.0
+    return x.belief(SCRIPT).done(arm), world.time - start, motion
+
+
+def _judge(world: BaxterWorld, arm: str, ask: dict[str, Any]) -> tuple[float, float, list[str]]:
+    """Where block A ended against the goal: distance, yaw difference, what is wrong."""
     X = world.truth.block_pose("A")
     if ask["on_block"]:
         goal = world.truth.block_pose("B")[:3, 3] + np.array([0.0, 0.0, EDGE])
@@ -198,24 +202,47 @@ def run_trial(seed: int, arm: str, servo: bool = True) -> TrialResult:
         support = next(t.name for t in reachable_tables(arm) if t.contains(goal[0], goal[1]))
     error = float(np.linalg.norm(X[:2, 3] - goal[:2]))
     yaw_error = abs(fold_yaw(_yaw(X) - goal_yaw))
-    standing = max(abs(X[2, :3])) > math.cos(math.radians(5.0))
-    on = world.truth.supports().get("A")
     reasons = []
-    if not standing:
+    if max(abs(X[2, :3])) < math.cos(math.radians(5.0)):
         reasons.append("the block is not standing")
+    on = world.truth.supports().get("A")
     if on != support:
         reasons.append(f"the block rests on {on}, not {support}")
     if error > POSITION_TOLERANCE:
         reasons.append(f"{error * 1000:.1f} mm from the goal")
     if yaw_error > YAW_TOLERANCE:
         reasons.append(f"{math.degrees(yaw_error):.1f} deg from the goal yaw")
-    return result(
+    return error, yaw_error, reasons
+
+
+def run_trial(seed: int, arm: str, servo: bool = True) -> TrialResult:
+    """Runs trial ``seed`` for ``arm`` (see the module's description)."""
+    scenario, ask = trial_scenario(seed, arm)
+    world = BaxterWorld(scenario)
+    nan = math.nan
+    goals = _goals(world, arm, ask)
+    if isinstance(goals, str):
+        return TrialResult(seed, arm, servo, False, goals, nan, nan, nan, ask["on_block"])
+    statuses, seconds, motion = _execute(world, arm, goals, servo)
+    failed = [s for s in statuses if s.state is GoalState.FAILED]
+    reasons = [f"{type(s.goal).__name__.lower()}: {s.stage}: {s.reason}" for s in failed[:1]]
+    if not failed and len(statuses) < len(goals):
+        reasons.append("the goals did not finish in time")
+    error = yaw_error = nan
+    if not reasons:
+        error, yaw_error, reasons = _judge(world, arm, ask)
+    return TrialResult(
+        seed,
+        arm,
+        servo,
         not reasons,
         "; ".join(reasons),
-        position_error=error,
-        yaw_error=yaw_error,
-        seconds=seconds,
-        statuses=statuses,
+        error,
+        yaw_error,
+        seconds,
+        ask["on_block"],
+        motion,
+        statuses,
     )
 
 

@@ -15,7 +15,8 @@ Stages (each with a limit in simulated time, :data:`STAGE_LIMITS`):
 - put: ``carry`` (above the target; for a put on a block, beside it), ``centre`` (place the
   block below by the camera) and ``over`` (move over it), ``lower`` (step down until the
   effort shows contact),
-  ``release`` (open), ``retreat`` (up), ``home``.
+  ``release`` (open), ``retreat`` (up), ``check`` (the block's yaw by the camera; if it is
+  off, ``regrip-servo``, ``regrip-descend``, ``regrip``, ``twist`` and ``lower`` again), ``home``.
 - look: ``move`` the camera over the place, then done once a few frames were taken there.
 """
 
@@ -108,9 +109,23 @@ STAGE_LIMITS = MappingProxyType(
         "lower": 6.0,
         "release": 2.0,
         "retreat": 4.0,
+        "check": 2.0,
+        "regrip-servo": 5.0,
+        "regrip-descend": 3.0,
+        "regrip": 2.0,
+        "twist": 3.0,
     }
 )
 """Simulated seconds each stage may take before the goal fails."""
+
+YAW_CHECK = math.radians(2.0)
+"""A put-down block's yaw error above which it is gripped again and turned (rad)."""
+
+MAX_CORRECTIONS = 2
+"""Yaw corrections of one put-down before it is left as it is."""
+
+TWIST_LIFT = 0.006
+"""Height (m) a block is lifted by to turn it in place."""
 
 RELEASE_TIME = 0.4
 """Seconds the fingers are given to open before the arm moves away."""
@@ -184,7 +199,12 @@ class Behaviours:
             (Put, "over"): self._holding(self._carry),
             (Put, "lower"): self._lower,
             (Put, "release"): self._release,
-            (Put, "retreat"): self._home_on_arrival,
+            (Put, "retreat"): self._retreated,
+            (Put, "check"): self._check,
+            (Put, "regrip-servo"): self._regrip_servo,
+            (Put, "regrip-descend"): self._regrip_descended,
+            (Put, "regrip"): self._regrip,
+            (Put, "twist"): self._holding(self._carry),
             (Put, "home"): self._done_on_arrival,
         }
 
@@ -314,22 +334,40 @@ class Behaviours:
             return self._stage(p, "servo", belief.time)
         return self._descend(p, belief, goal.position[2])
 
-    def _descend(self, p: Progress, belief: ControllerBelief, z: float) -> Progress:
+    def _descend(
+        self, p: Progress, belief: ControllerBelief, z: float, stage: str = "descend"
+    ) -> Progress:
         assert p.aim is not None
-        p = self._stage(p, "descend", belief.time)
+        p = self._stage(p, stage, belief.time)
         return self._move(p, belief, (p.aim[0], p.aim[1], z - GRASP_DEPTH), p.yaw)
 
     def _servo(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
         view = belief.view
         if not self._settled(p, view):
             return p
-        assert view is not None and p.aim is not None
+        assert view is not None
         target = self._target(goal, p, view)
+        return self._servo_on(p, belief, target, goal.position[2], what=f"target {goal.block}")
+
+    def _servo_on(
+        self,
+        p: Progress,
+        belief: ControllerBelief,
+        target: Sighting | None,
+        z: float,
+        *,
+        what: str,
+        descend: str = "descend",
+    ) -> Progress:
+        """One servo step on ``target`` (a block centred at height ``z``), seen in the newest
+        frame; once within tolerance, the descent to grasp it (stage ``descend``)."""
+        view = belief.view
+        assert view is not None and p.aim is not None
         now = belief.time
         if target is None:
             lost = p.lost_since if p.lost_since is not None else view.capture_time
             if now - lost > LOST_LIMIT:
-                return self._fail(p, f"target {goal.block} lost from view")
+                return self._fail(p, f"{what} lost from view")
             return replace(p, lost_since=lost)
         # Block and fingertips placed by the same joints: the calibration error cancels.
         tip = view.X_BaseTip[:3, 3]
@@ -341,7 +379,7 @@ class Behaviours:
         p = replace(p, servo_error=error, lost_since=None)
         aim = (float(tip[0]) + SERVO_GAIN * ex, float(tip[1]) + SERVO_GAIN * ey, p.aim[2])
         if error <= SERVO_TOLERANCE and abs(eyaw) <= SERVO_YAW_TOLERANCE:
-            return self._descend(replace(p, aim=aim), belief, goal.position[2])
+            return self._descend(replace(p, aim=aim), belief, z, descend)
         return self._move(p, belief, aim, yaw + SERVO_GAIN * eyaw)
 
     def _descended(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
@@ -452,6 +490,77 @@ class Behaviours:
             return p
         p = self._stage(p, "retreat", belief.time)
         return self._move(p, belief, (p.aim[0], p.aim[1], p.aim[2] + RETREAT), p.yaw)
+
+    # -- put: the yaw check -----------------------------------------------------------------
+
+    def _retreated(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        if p.arrived is None:
+            return p
+        if self.servo:
+            return self._stage(p, "check", belief.time)
+        return self._home_on_arrival(goal, p, belief)
+
+    def _placed(self, goal: Put, view: FrameView) -> Sighting | None:
+        """The block just put down, in ``view``: the one nearest below the fingertips, at
+        about the goal's height (above the block it was put on)."""
+        tip = view.X_BaseTip[:3, 3].tolist()
+        best, best_d = None, MATCH
+        for s in view.sightings:
+            d = math.dist(s.position[:2], tip[:2]) + abs(s.position[2] - goal.position[2])
+            if d <= best_d:
+                best, best_d = s, d
+        return best
+
+    def _check(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        """Looks at the block put down: a yaw off by more than :data:`YAW_CHECK` (the block
+        turns a little in the fingers while carried) is corrected by gripping it again and
+        turning it, at most :data:`MAX_CORRECTIONS` times."""
+        view = belief.view
+        if not self._settled(p, view):
+            return p
+        assert view is not None and p.aim is not None
+        placed = self._placed(goal, view)
+        if placed is None:
+            return self._home_on_arrival(goal, p, belief)
+        error = fold_yaw(placed.yaw - goal.yaw)
+        if abs(error) <= YAW_CHECK or p.corrections >= MAX_CORRECTIONS:
+            return self._home_on_arrival(goal, p, belief)
+        p = replace(
+            self._stage(p, "regrip-servo", belief.time),
+            corrections=p.corrections + 1,
+            yaw_error=error,
+        )
+        tip = view.X_BaseTip
+        yaw = tip_yaw(tip) + fold_yaw(placed.yaw - tip_yaw(tip))
+        above = (placed.position[0], placed.position[1], goal.position[2] + EDGE / 2)
+        return self._move(p, belief, (above[0], above[1], above[2] + SERVO_CLEARANCE), yaw)
+
+    def _regrip_servo(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        view = belief.view
+        if not self._settled(p, view):
+            return p
+        assert view is not None
+        z = goal.position[2]
+        placed = self._placed(goal, view)
+        return self._servo_on(
+            p, belief, placed, z, what="the block put down", descend="regrip-descend"
+        )
+
+    def _regrip_descended(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        if p.arrived is None:
+            return p
+        return replace(self._stage(p, "regrip", belief.time), close=True)
+
+    def _regrip(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
+        reading = belief.reading
+        assert reading is not None and p.aim is not None
+        if belief.time - p.since < GRIP_TIME or reading.gripper is GripperState.MOVING:
+            return p
+        if reading.gripper is not GripperState.HOLDING:
+            return self._fail(p, "gripping the block put down again closed on nothing")
+        p = self._stage(p, "twist", belief.time)
+        aim = (p.aim[0], p.aim[1], p.aim[2] + TWIST_LIFT)
+        return self._move(p, belief, aim, p.yaw - p.yaw_error)
 
 
 def valid_block_name(name: str) -> bool:

@@ -39,6 +39,8 @@ class Progress:
         free_effort: the vertical effort in free air, measured before a put-down (N).
         offset: the hand-eye correction learned at the last servoed grasp: where the
             camera placed the block minus where the arm's model placed the fingertips on it.
+        corrections: yaw corrections made to a put-down block so far.
+        yaw_error: the put-down block's yaw error being corrected (rad).
     """
 
     goal: Goal | None = None
@@ -56,6 +58,8 @@ class Progress:
     lost_since: float | None = None
     free_effort: float = 0.0
     offset: tuple[float, float] = (0.0, 0.0)
+    corrections: int = 0
+    yaw_error: float = 0.0
 
     def status(self) -> GoalStatus:
         """The status record that goes up."""

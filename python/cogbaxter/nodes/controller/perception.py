@@ -98,9 +98,15 @@ def joints_at(history: Sequence[ArmReading], time: float) -> tuple[float, ...]:
 def block_yaw(R_BaseFace: NDArray[np.float64]) -> float:
     """The yaw of a block resting flat, from any of its faces: the direction of the face's
     most level edge axis, folded to a quarter turn."""
-    x, y = R_BaseFace[:, 0], R_BaseFace[:, 1]
-    axis = x if abs(x[2]) <= abs(y[2]) else y
-    return fold_yaw(math.atan2(axis[1], axis[0]))
+    return _level_yaw(R_BaseFace[:, :2].tolist())
+
+
+def _level_yaw(axes: list[list[float]]) -> float:
+    """:func:`block_yaw` of a face's x and y axes in ``base`` (rows of a 3x2 list)."""
+    (xx, yx), (xy, yy), (xz, yz) = axes
+    if abs(xz) <= abs(yz):
+        return fold_yaw(math.atan2(xy, xx))
+    return fold_yaw(math.atan2(yy, yx))
 
 
 def _grid(image: NDArray[np.uint8]) -> NDArray[np.uint8]:
@@ -110,9 +116,9 @@ def _grid(image: NDArray[np.uint8]) -> NDArray[np.uint8]:
 
 
 def _same_pose(a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
-    if np.linalg.norm(a[:3, 3] - b[:3, 3]) > SAME_POSE_DISTANCE:
+    if math.dist(a[:3, 3].tolist(), b[:3, 3].tolist()) > SAME_POSE_DISTANCE:
         return False
-    c = (np.trace(a[:3, :3].T @ b[:3, :3]) - 1) / 2
+    c = (float(np.vdot(a[:3, :3], b[:3, :3])) - 1) / 2  # the trace of a^T b
     return math.acos(min(1.0, max(-1.0, c))) <= SAME_POSE_ANGLE
 
 
@@ -151,17 +157,19 @@ class Perception:
         X_BaseCamera = self.camera_chain.fk(qa)
         X_BaseTip = self.tip_chain.fk(qa)
         R = X_BaseCamera[:3, :3]
-        t = X_BaseCamera[:3, 3]
-        sightings = []
-        for d in self.detector.detect(frame.image, R.T @ UP):
-            p_Camera = d.p_CameraBlock
-            p = R @ p_Camera + t
-            sightings.append(
-                Sighting(
-                    d.letter,
-                    (float(p[0]), float(p[1]), float(p[2])),
-                    block_yaw(R @ d.X_CameraFace[:3, :3]),
-                    (float(p_Camera[0]), float(p_Camera[1]), float(p_Camera[2])),
+        detections = self.detector.detect(frame.image, R.T @ UP)
+        sightings: tuple[Sighting, ...] = ()
+        if detections:
+            # All of a frame's blocks in two matrix products.
+            p_Camera = np.array([d.p_CameraBlock for d in detections])
+            p_Base = (p_Camera @ R.T + X_BaseCamera[:3, 3]).tolist()
+            R_Face = np.einsum(
+                "ij,njk->nik", R, np.array([d.X_CameraFace[:3, :2] for d in detections])
+            )
+            sightings = tuple(
+                Sighting(d.letter, tuple(p), _level_yaw(axes), tuple(c))  # type: ignore[arg-type]
+                for d, p, axes, c in zip(
+                    detections, p_Base, R_Face.tolist(), p_Camera.tolist(), strict=True
                 )
             )
         grid = _grid(frame.image).copy()
@@ -175,7 +183,7 @@ class Perception:
             q,
             X_BaseCamera,
             X_BaseTip,
-            tuple(sightings),
+            sightings,
             grid,
             disturbed,
         )

@@ -21,7 +21,7 @@ empty, so a block that was moved appears at its new place only once the view the
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 from cogbaxter.nodes.records import Position, SeenBlock
 
@@ -75,10 +75,6 @@ class Track:
         return SeenBlock(self.name, self.known, self.position, self.yaw, self.last_seen)
 
 
-def _distance(a: Position, b: Position) -> float:
-    return math.dist(a, b)
-
-
 def update_tracks(
     tracks: tuple[Track, ...],
     sightings: tuple[Sighting, ...],
@@ -102,19 +98,16 @@ def update_tracks(
     remaining = list(tracks)
     updated: list[Track] = []
     for s in sightings:
-        best, best_d = None, MATCH_RADIUS
-        for t in remaining:
+        best, best_d = -1, MATCH_RADIUS
+        for k, t in enumerate(remaining):
             if (t.name == s.letter) if s.letter is not None else not t.known:
-                d = _distance(t.position, s.position)
+                d = math.dist(t.position, s.position)
                 if d <= best_d:
-                    best, best_d = t, d
-        if best is not None:
-            remaining.remove(best)
-            updated.append(
-                replace(
-                    best, position=s.position, yaw=s.yaw, p=min(FULL, best.p + 1), last_seen=time
-                )
-            )
+                    best, best_d = k, d
+        if best >= 0:
+            t = remaining.pop(best)
+            p = t.p + 1 if t.p < FULL else FULL
+            updated.append(Track(t.name, t.known, s.position, s.yaw, p, time))
         elif s.letter is not None:
             updated.append(Track(s.letter, True, s.position, s.yaw, 1, time))
         else:
@@ -124,7 +117,7 @@ def update_tracks(
         if disturbed:
             updated.append(t)
         elif t.p > 1:
-            updated.append(replace(t, p=t.p - 1))
+            updated.append(Track(t.name, t.known, t.position, t.yaw, t.p - 1, t.last_seen))
     updated.sort(key=lambda t: (t.name, t.last_seen))
     return tuple(updated), next_id
 
