@@ -21,7 +21,7 @@ from cogbaxter.hierarchy import (
     update,
 )
 from cogbaxter.nodes.controller import Controller, controller_name
-from cogbaxter.nodes.records import ControllerReport, Goal, GoalState, GoalStatus
+from cogbaxter.nodes.records import ControllerReport, Goal, GoalState, GoalStatus, SeenBlock
 from cogbaxter.world.node import WORLD, arm_sensing, arm_settings, world_node
 from cogbaxter.world.simulation import BaxterWorld
 
@@ -149,11 +149,34 @@ def run_script(
     return x, x.belief(SCRIPT)
 
 
+def run_goals(
+    world: BaxterWorld,
+    goals: Mapping[str, Sequence[Goal]],
+    limit: float,
+    *,
+    servo: bool = True,
+) -> ScriptBelief:
+    """Runs a fresh scripted hierarchy on ``world`` until its goals are done (or ``limit``
+    simulated seconds pass) and returns the script's last belief."""
+    hierarchy, script = scripted_hierarchy(world, goals, servo=servo)
+    _, belief = run_script(ActiveHierarchy.initial(hierarchy), script, world, limit)
+    return belief
+
+
+def seen(report: ControllerReport | None, name: str) -> SeenBlock | None:
+    """The block ``name`` in a controller's report, if it is there."""
+    if report is None:
+        return None
+    return next((b for b in report.blocks if b.name == name), None)
+
+
 __all__ = [
     "SCRIPT",
     "ScriptBelief",
     "ScriptedGoals",
     "goals_for",
+    "run_goals",
     "run_script",
     "scripted_hierarchy",
+    "seen",
 ]

@@ -37,7 +37,7 @@ from cogbaxter.nodes.records import (
     Put,
     fold_yaw,
 )
-from cogbaxter.nodes.scripted import SCRIPT, run_script, scripted_hierarchy
+from cogbaxter.nodes.scripted import SCRIPT, run_goals, scripted_hierarchy, seen
 from cogbaxter.world.cameras import CameraSettings
 from cogbaxter.world.human import HumanSettings
 from cogbaxter.world.layout import Table, reachable_tables
@@ -129,23 +129,14 @@ def trial_scenario(seed: int, arm: str) -> tuple[WorldScenario, dict[str, Any]]:
     return scenario, ask
 
 
-def _look(world: BaxterWorld, arm: str, p: NDArray[np.float64]) -> tuple[ActiveHierarchy, Any]:
-    hierarchy, script = scripted_hierarchy(world, {arm: [Look(arm, tuple(p))]})
-    x = ActiveHierarchy.initial(hierarchy)
-    x, _ = run_script(x, script, world, 10.0)
-    return x, x.belief(SCRIPT).report(arm)
+def _look(world: BaxterWorld, arm: str, p: NDArray[np.float64]) -> ControllerReport | None:
+    return run_goals(world, {arm: [Look(arm, tuple(p))]}, 10.0).report(arm)
 
 
-def _seen(report: ControllerReport | None, name: str) -> Any:
-    if report is None:
-        return None
-    return next((b for b in report.blocks if b.name == name), None)
-
-
-def _as_seen(x: ActiveHierarchy, world: BaxterWorld, arm: str, p_true: Any) -> tuple:
-    """A true point as the arm's camera, where it is now, would place it."""
-    view = x.belief(f"{arm}_controller").view
-    X_model = view.X_BaseCamera
+def _as_seen(world: BaxterWorld, arm: str, p_true: Any) -> tuple[float, float, float]:
+    """A true point as the arm's camera, where it is now, would place it (its model puts the
+    camera at FK of the measured joints)."""
+    X_model = baxter_chain(arm, "hand_camera").fk(world.reading(arm).q)
     X_true = world.truth.X_BaseCamera(arm)
     p = X_model @ np.linalg.inv(X_true) @ np.append(np.asarray(p_true, dtype=np.float64), 1.0)
     return (float(p[0]), float(p[1]), float(p[2]))
@@ -153,19 +144,17 @@ def _as_seen(x: ActiveHierarchy, world: BaxterWorld, arm: str, p_true: Any) -> t
 
 def _goals(world: BaxterWorld, arm: str, ask: dict[str, Any]) -> list[Goal] | str:
     """The pick and put goals, as the Spatial node would give them, or why there are none."""
-    x, report = _look(world, arm, world.truth.block_pose("A")[:3, 3])
-    a = _seen(report, "A")
+    a = seen(_look(world, arm, world.truth.block_pose("A")[:3, 3]), "A")
     if a is None:
         return "the block to pick was not seen"
     if ask["on_block"]:
-        x, report = _look(world, arm, world.truth.block_pose("B")[:3, 3])
-        b = _seen(report, "B")
+        b = seen(_look(world, arm, world.truth.block_pose("B")[:3, 3]), "B")
         if b is None:
             return "the block to put on was not seen"
         put: Goal = Put(arm, (b.position[0], b.position[1], b.position[2] + EDGE), b.yaw, on="B")
     else:
-        x, _ = _look(world, arm, np.array(ask["spot"]))
-        put = Put(arm, _as_seen(x, world, arm, ask["spot"]), ask["yaw"])
+        _look(world, arm, np.array(ask["spot"]))
+        put = Put(arm, _as_seen(world, arm, ask["spot"]), ask["yaw"])
     return [Pick(arm, "A", a.position, a.yaw), put]
 
 

@@ -43,6 +43,11 @@ SCENARIOS: dict[str, Scenario] = {
             "cogbaxter.examples.parking.scenario:main",
         ),
         Scenario(
+            "pick-place",
+            "the arm Controllers pick and place blocks in the simulated world, servoing by camera",
+            "cogbaxter.nodes.pick_place:main",
+        ),
+        Scenario(
             "towers-symbolic",
             "two arms build towers in the symbolic blocks world under a TR program",
             "cogbaxter.scenarios.towers_symbolic:main",

@@ -121,10 +121,10 @@ STAGE_LIMITS = MappingProxyType(
 YAW_CHECK = math.radians(2.0)
 """A put-down block's yaw error above which it is gripped again and turned (rad)."""
 
-MAX_CORRECTIONS = 2
+MAX_CORRECTIONS = 1
 """Yaw corrections of one put-down before it is left as it is."""
 
-TWIST_LIFT = 0.006
+TWIST_LIFT = 0.01
 """Height (m) a block is lifted by to turn it in place."""
 
 RELEASE_TIME = 0.4
@@ -521,7 +521,7 @@ class Behaviours:
         assert view is not None and p.aim is not None
         placed = self._placed(goal, view)
         if placed is None:
-            return self._home_on_arrival(goal, p, belief)
+            return self._fail(p, "the block is not where it was put down")
         error = fold_yaw(placed.yaw - goal.yaw)
         if abs(error) <= YAW_CHECK or p.corrections >= MAX_CORRECTIONS:
             return self._home_on_arrival(goal, p, belief)
