@@ -9,6 +9,10 @@ at most 1.0 ms median, at most 0.3 ms more than the detector.
 Action update: the policy π_goal and γ on the beliefs of a real pick-and-place (every cycle
 of it: most cycles only check progress, some solve IK), and the IK solve alone as the baseline.
 
+Accuracy: the reported block positions against ground truth at home and on the frame the
+servo converged on (both carry the calibration bias), and the fingertips' true miss of the block
+at the grasp (which servoing makes free of it).
+
 Pick-and-place time: over seeded trials (:mod:`cogbaxter.nodes.trials`), the simulated time
 from the pick goal to home after the put, against the least time the arm's velocity limits
 allow for the joint-space path it commanded.
@@ -32,7 +36,7 @@ from dataclasses import replace
 import numpy as np
 
 from cogbaxter.hierarchy import ActiveHierarchy, update
-from cogbaxter.kinematics import baxter_chain
+from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.nodes.controller import Controller, ControllerBelief
 from cogbaxter.nodes.controller.motion import IK_OPTIONS
 from cogbaxter.nodes.records import Pick, Put
@@ -104,7 +108,8 @@ def observation_update(frames: int) -> None:
     print(f"  detector alone (baseline)           {ms(alone)}")
     difference = [a - b for a, b in zip(tau, alone, strict=True)]
     print(
-        f"  τ - detector, paired                 median {statistics.median(difference) * 1e3:.3f} ms"
+        f"  τ - detector, paired                 median "
+        f"{statistics.median(difference) * 1e3:.3f} ms"
         f"  (ratio {stats(tau)[0] / stats(alone)[0]:.2f})"
     )
 
@@ -118,27 +123,21 @@ def action_update() -> None:
     ]
     hierarchy, script = scripted_hierarchy(world, {arm: goals})
     x = ActiveHierarchy.initial(hierarchy)
-    controller_node = hierarchy.nodes[hierarchy.index["left_controller"]]
+    index = hierarchy.index["left_controller"]
+    controller_node = hierarchy.nodes[index]
     samples = []
     for _ in range(400):
         x = update(x)
-        samples.append(
-            (x.active[hierarchy.index["left_controller"]].policy, x.belief("left_controller"))
-        )
+        samples.append((x.active[index].policy, x.belief("left_controller")))
         if script.finished(x.belief("script")):
             break
     solver_times, act_times = [], []
-    controller_policy_times = []
     for policy, belief in samples:
         t0 = time.perf_counter()
         actions = policy.act(belief)
         controller_node.action_update(actions, belief)
-        controller_policy_times.append(time.perf_counter() - t0)
-    act_times = controller_policy_times
-    chain = baxter_chain(arm)
-    from cogbaxter.kinematics import IkSolver
-
-    solver = IkSolver(chain)
+        act_times.append(time.perf_counter() - t0)
+    solver = IkSolver(baxter_chain(arm))
     for _, belief in samples[:: max(1, len(samples) // 60)]:
         if belief.reading is None:
             continue
@@ -150,6 +149,67 @@ def action_update() -> None:
     print(f"action update (π and γ) over the {len(samples)} cycles of a pick-and-place:")
     print(f"  π + γ                              {ms(act_times)}")
     print(f"  one IK solve alone (baseline)      {ms(solver_times)}")
+
+
+MIRROR = {"left": 1.0, "right": -1.0}
+
+
+def accuracy(seeds: int) -> None:
+    """Reported block positions against ground truth: at home, and during servoing (the
+    frame on which the servo converged), and the fingertips' true miss of the block at the
+    grasp, for worlds with the calibration error of each seed."""
+    home, servo, grasp = [], [], []
+    for seed in range(seeds):
+        for arm in ("left", "right"):
+            stacks = tuple(
+                Stack(f"{arm}_table", s.blocks, (s.position[0], MIRROR[arm] * s.position[1]), s.yaw)
+                for s in SIX[:3]
+            )
+            world = BaxterWorld(
+                WorldScenario(
+                    seed=seed,
+                    stacks=stacks,
+                    calibration=CalibrationSettings(miss=(0.01, 0.02), seed=seed),
+                    camera=CameraSettings(mode=(640, 400), latency=0.05, noise=1.8),
+                )
+            )
+            hierarchy, _ = scripted_hierarchy(world, {arm: []})
+            x = ActiveHierarchy.initial(hierarchy)
+            for _ in range(10):
+                x = update(x)
+            truth = world.truth.block_positions()
+            report = x.belief("script").report(arm)
+            home += [
+                float(np.linalg.norm(np.subtract(b.position, truth[b.name]))) for b in report.blocks
+            ]
+            a = next((b for b in report.blocks if b.name == "A"), None)
+            if a is None:
+                continue
+            hierarchy, _ = scripted_hierarchy(world, {arm: [Pick(arm, "A", a.position, a.yaw)]})
+            x = ActiveHierarchy.initial(hierarchy)
+            stage = ""
+            for _ in range(200):
+                x = update(x)
+                belief = x.belief(f"{arm}_controller")
+                new = belief.progress.stage
+                if stage == "servo" and new == "descend":
+                    s = next(s for s in belief.view.sightings if s.letter == "A")
+                    servo.append(float(np.linalg.norm(np.subtract(s.position, truth["A"]))))
+                if new == "grasp" and stage != "grasp":
+                    tip = world.truth.X_BaseGripper(arm)[:2, 3]
+                    grasp.append(float(np.linalg.norm(tip - world.truth.block_pose("A")[:2, 3])))
+                    break
+                stage = new
+    print(f"reported positions against ground truth ({seeds} seeds x 2 arms):")
+    for label, values in (("at home", home), ("on the servo's last frame", servo)):
+        print(
+            f"  {label:30s} median {statistics.median(values) * 1e3:.1f} mm, "
+            f"max {max(values) * 1e3:.1f} mm (n={len(values)})"
+        )
+    print(
+        f"  fingertips' true miss at grasp  median {statistics.median(grasp) * 1e3:.1f} mm, "
+        f"max {max(grasp) * 1e3:.1f} mm (n={len(grasp)})"
+    )
 
 
 def pick_place(trials: int) -> None:
@@ -174,9 +234,11 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="a short smoke run")
     parser.add_argument("--frames", type=int, help="frames timed (default 60)")
     parser.add_argument("--trials", type=int, help="pick-and-place trials (default 20)")
+    parser.add_argument("--seeds", type=int, help="worlds for the accuracy (default 10)")
     args = parser.parse_args()
     observation_update(args.frames or (5 if args.quick else 60))
     action_update()
+    accuracy(args.seeds or (1 if args.quick else 10))
     pick_place(args.trials or (2 if args.quick else 20))
 
 
