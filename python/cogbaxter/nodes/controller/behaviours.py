@@ -189,7 +189,7 @@ class Behaviours:
             (Look, "move"): self._look,
             (Pick, "approach"): self._approach,
             (Pick, "servo"): self._servo,
-            (Pick, "descend"): self._descended,
+            (Pick, "descend"): self._close_on_arrival("grasp"),
             (Pick, "grasp"): self._grasp,
             (Pick, "retry"): self._retry,
             (Pick, "lift"): self._holding(self._home_on_arrival),
@@ -202,7 +202,7 @@ class Behaviours:
             (Put, "retreat"): self._retreated,
             (Put, "check"): self._check,
             (Put, "regrip-servo"): self._regrip_servo,
-            (Put, "regrip-descend"): self._regrip_descended,
+            (Put, "regrip-descend"): self._close_on_arrival("regrip"),
             (Put, "regrip"): self._regrip,
             (Put, "twist"): self._holding(self._carry),
             (Put, "home"): self._done_on_arrival,
@@ -382,16 +382,29 @@ class Behaviours:
             return self._descend(replace(p, aim=aim), belief, z, descend)
         return self._move(p, belief, aim, yaw + SERVO_GAIN * eyaw)
 
-    def _descended(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
-        if p.arrived is None:
-            return p
-        return replace(self._stage(p, "grasp", belief.time), close=True)
+    def _close_on_arrival(self, stage: str) -> Stage:
+        """A stage that, once the arm has arrived, closes the gripper and goes on to
+        ``stage``."""
+
+        def close(goal: Any, p: Progress, belief: ControllerBelief) -> Progress:
+            if p.arrived is None:
+                return p
+            return replace(self._stage(p, stage, belief.time), close=True)
+
+        return close
+
+    @staticmethod
+    def _gripper_busy(p: Progress, belief: ControllerBelief) -> bool:
+        """Whether the fingers are still closing (or only just told to)."""
+        assert belief.reading is not None
+        moving = belief.reading.gripper is GripperState.MOVING
+        return belief.time - p.since < GRIP_TIME or moving
 
     def _grasp(self, goal: Pick, p: Progress, belief: ControllerBelief) -> Progress:
         reading = belief.reading
         assert reading is not None and p.aim is not None
         now = reading.time
-        if now - p.since < GRIP_TIME or reading.gripper is GripperState.MOVING:
+        if self._gripper_busy(p, belief):
             return p
         if reading.gripper is GripperState.HOLDING:
             x, y, _ = goal.position
@@ -546,15 +559,10 @@ class Behaviours:
             p, belief, placed, z, what="the block put down", descend="regrip-descend"
         )
 
-    def _regrip_descended(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
-        if p.arrived is None:
-            return p
-        return replace(self._stage(p, "regrip", belief.time), close=True)
-
     def _regrip(self, goal: Put, p: Progress, belief: ControllerBelief) -> Progress:
         reading = belief.reading
         assert reading is not None and p.aim is not None
-        if belief.time - p.since < GRIP_TIME or reading.gripper is GripperState.MOVING:
+        if self._gripper_busy(p, belief):
             return p
         if reading.gripper is not GripperState.HOLDING:
             return self._fail(p, "gripping the block put down again closed on nothing")
