@@ -20,6 +20,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import argparse
 import collections
 import math
+import re
 import statistics
 import time
 
@@ -42,10 +43,9 @@ def summary(results: list[TrialResult]) -> list[str]:
         )
     if seconds:
         lines.append(f"simulated time of a success: median {statistics.median(seconds):.2f} s")
+    # Misses grouped by kind: the figures in the reasons become N.
     reasons = collections.Counter(
-        r.reason.split(";")[0].split(" mm")[0].rstrip("0123456789. ") or r.reason
-        for r in results
-        if not r.success
+        re.sub(r"\d+(\.\d+)?", "N", r.reason) for r in results if not r.success
     )
     lines += [f"  {count:4d} x {reason}" for reason, count in reasons.most_common()]
     return lines

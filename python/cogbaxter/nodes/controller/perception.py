@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 from cogbaxter.kinematics import baxter_chain
 from cogbaxter.nodes.controller.persistence import Sighting
 from cogbaxter.nodes.records import fold_yaw
-from cogbaxter.vision import Detector
+from cogbaxter.vision import CameraModel, Detector
 from cogbaxter.world.records import ArmReading, CameraFrame
 
 GRID = 32
@@ -129,13 +129,13 @@ class Perception:
 
     Args:
         arm: ``left`` or ``right``.
-        frame: any frame of the arm's camera (for its model).
+        camera: the arm's hand camera model.
         alphabet: the letters the detector identifies.
     """
 
-    def __init__(self, arm: str, camera: object, alphabet: str) -> None:
+    def __init__(self, arm: str, camera: CameraModel, alphabet: str) -> None:
         self.arm = arm
-        self.detector = Detector(camera, alphabet)  # type: ignore[arg-type]
+        self.detector = Detector(camera, alphabet)
         self.camera_chain = baxter_chain(arm, "hand_camera")
         self.tip_chain = baxter_chain(arm)
 
