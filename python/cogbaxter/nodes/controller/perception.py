@@ -163,9 +163,7 @@ class Perception:
             # All of a frame's blocks in two matrix products.
             p_Camera = np.array([d.p_CameraBlock for d in detections])
             p_Base = (p_Camera @ R.T + X_BaseCamera[:3, 3]).tolist()
-            R_Face = np.einsum(
-                "ij,njk->nik", R, np.array([d.X_CameraFace[:3, :2] for d in detections])
-            )
+            R_Face = R @ np.array([d.X_CameraFace[:3, :2] for d in detections])
             sightings = tuple(
                 Sighting(d.letter, tuple(p), _level_yaw(axes), tuple(c))  # type: ignore[arg-type]
                 for d, p, axes, c in zip(
