@@ -37,8 +37,18 @@ BENCHMARKS: dict[str, Benchmark] = {
         Benchmark(
             "hierarchy", "bench/hierarchy.py", "the process model's overhead per cycle and node"
         ),
+        Benchmark(
+            "controller",
+            "bench/controller.py",
+            "a Controller node's observation and action updates against the detector alone",
+        ),
         Benchmark("ik", "bench/ik.py", "inverse and forward kinematics against KDL"),
         Benchmark("physics", "bench/physics.py", "Bullet scene substeps per second at 240 Hz"),
+        Benchmark(
+            "pick_place",
+            "bench/pick_place.py",
+            "seeded pick-and-place trials per arm, servoing against dead reckoning",
+        ),
         Benchmark(
             "scenario_reading",
             "bench/scenario_reading.py",

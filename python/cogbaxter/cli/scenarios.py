@@ -43,6 +43,11 @@ SCENARIOS: dict[str, Scenario] = {
             "cogbaxter.cli.parking",
         ),
         Scenario(
+            "pick-place",
+            "the arm Controllers pick and place blocks in the simulated world, servoing by camera",
+            "cogbaxter.cli.pick_place",
+        ),
+        Scenario(
             "towers-symbolic",
             "two arms build towers in the symbolic blocks world under a TR program",
             "cogbaxter.cli.towers",
