@@ -109,6 +109,12 @@ _CODE_TYPES = frozenset({"fun", "rel", "act", "tel", "dyn"})
 _MODES = frozenset({"!", "?", "??", "@"})
 _UPDATE_KINDS = {"remember": 1, "forget": 1, "forget_remember": 2}
 
+MAX_NESTING = 100
+"""How deeply terms, conditions and types may nest (brackets, operands, ``not``, ...).
+
+Every later stage walks the tree recursively, so a bound here keeps them all within Python's
+default recursion limit; real programs nest a dozen levels at most."""
+
 
 class _AbandonItemError(Exception):
     """Raised inside an item to abandon it (syntax error or unsupported construct)."""
@@ -117,6 +123,10 @@ class _AbandonItemError(Exception):
         super().__init__()
         self.error = error
         self.unsupported = unsupported
+
+
+class _TooDeepError(_AbandonItemError):
+    """Nesting over :data:`MAX_NESTING`: abandons the item, never retried another way."""
 
 
 class Parser:
@@ -131,6 +141,7 @@ class Parser:
         self.stop = 0
         self.end_token = self.tokens[-1]
         self.no_concat = 0
+        self.depth = 0
         self.unsupported: list[t.Unsupported] = []
 
     # -- token access ---------------------------------------------------------------------
@@ -174,6 +185,21 @@ class Parser:
             ),
             None,
         )
+
+    def nest(self) -> None:
+        """Enters one level of nesting (the caller leaves it by decrementing ``depth``)."""
+        self.depth += 1
+        if self.depth > MAX_NESTING:
+            token = self.peek()
+            raise _TooDeepError(
+                SourceError.at(
+                    f"nested more than {MAX_NESTING} levels deep",
+                    self.source,
+                    self.text,
+                    token.offset,
+                ),
+                None,
+            )
 
     def unsupported_here(self, what: str, offset: int) -> NoReturn:
         raise _AbandonItemError(None, t.Unsupported(what, offset))
@@ -383,6 +409,13 @@ class Parser:
         return t.TName(token.text, tuple(args), token.offset)
 
     def type_expr(self) -> t.TypeExpr:
+        self.nest()
+        try:
+            return self._type_expr()
+        finally:
+            self.depth -= 1
+
+    def _type_expr(self) -> t.TypeExpr:
         token = self.peek()
         if token.kind is Kind.VAR:
             self.advance()
@@ -684,6 +717,13 @@ class Parser:
         return False
 
     def a_condition(self) -> t.Goal:
+        self.nest()
+        try:
+            return self._a_condition()
+        finally:
+            self.depth -= 1
+
+    def _a_condition(self) -> t.Goal:
         token = self.peek()
         if token.kind is Kind.ATOM and not token.quoted:
             if token.text == "forall":
@@ -729,6 +769,8 @@ class Parser:
                 self.expect(")")
                 if not self._continues_a_term(self.peek()):
                     return inner
+            except _TooDeepError:
+                raise
             except _AbandonItemError:
                 pass
             self.index = saved
@@ -795,6 +837,14 @@ class Parser:
     # -- terms ----------------------------------------------------------------------------
 
     def expr(self, max_precedence: int = 600) -> t.Expr:
+        self.nest()
+        entered = self.depth
+        try:
+            return self._expr(max_precedence)
+        finally:
+            self.depth = entered - 1
+
+    def _expr(self, max_precedence: int) -> t.Expr:
         left = self.prefix_expr()
         while True:
             token = self.peek()
@@ -817,6 +867,7 @@ class Parser:
             right_max = precedence if associativity == "xfy" else precedence - 1
             right = self.expr(right_max)
             left = t.BinOp(op, left, right, token.offset)
+            self.nest()  # a left-associative chain nests its earlier operands
             if associativity == "xfx":
                 max_precedence = precedence - 1
         return left

@@ -6,7 +6,7 @@ checker and the compiler both read it.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from cogbaxter.errors import SourceError
 from cogbaxter.tr import tree as t
@@ -212,6 +212,7 @@ def _collect(symbols: Symbols, program: t.ProgramTree, builtin: bool) -> None:
                 symbols.resource_type = symbols.types.resolve(t.TName("resource", (), item.pos))
         elif isinstance(item, t.Declaration):
             declarations.append(item)
+    _break_alias_cycles(symbols)
     for item in program.items:
         if isinstance(item, t.TypeDef):
             _add_constructors(symbols, item)
@@ -243,6 +244,35 @@ def _collect(symbols: Symbols, program: t.ProgramTree, builtin: bool) -> None:
             last_key = None
 
 
+def _aliases(body: t.TypeExpr) -> list[str]:
+    """The type names ``body`` stands for directly (as itself or a union member): the names
+    whose membership test it defers to without looking inside the term."""
+    if isinstance(body, t.TName):
+        return [body.name]
+    if isinstance(body, t.TUnion):
+        return [name for member in body.members for name in _aliases(member)]
+    return []
+
+
+def _break_alias_cycles(symbols: Symbols) -> None:
+    """Reports types defined in terms of themselves (``def t == t``, ``def t == u || int``
+    with ``def u == t``), whose membership test would never end, and makes them ``term``."""
+    defs = symbols.types.defs
+    for name, definition in list(defs.items()):
+        seen = {name}
+        pending = _aliases(definition.body)
+        while pending:
+            other = pending.pop()
+            if other == name:
+                symbols.error(f"type {name} is defined in terms of itself", definition.pos)
+                defs[name] = replace(definition, body=t.TName("term", (), definition.pos))
+                break
+            if other in seen or other not in defs:
+                continue
+            seen.add(other)
+            pending.extend(_aliases(defs[other].body))
+
+
 def _add_constructors(symbols: Symbols, definition: t.TypeDef) -> None:
     bodies: list[t.TypeExpr] = [definition.body]
     while bodies:
@@ -264,11 +294,7 @@ def _add_constructors(symbols: Symbols, definition: t.TypeDef) -> None:
 def _declare(symbols: Symbols, kind: str, signature: t.Signature, builtin: bool) -> None:
     key = (signature.name, len(signature.args))
     types = symbols.types
-    try:
-        arg_types = tuple(types.resolve(arg.type) for arg in signature.args)
-    except KeyError as exc:
-        symbols.error(f"unknown type {exc.args[0]}", signature.pos)
-        return
+    arg_types = tuple(types.resolve(arg.type) for arg in signature.args)
     for arg in signature.args:
         _check_type_names(symbols, arg.type)
     if kind in ("rel", "mrel", "dyn", "tel_percept"):

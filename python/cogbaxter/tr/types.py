@@ -238,7 +238,9 @@ class TypeTable:
         key = (name, args)
         found = self._cache.get(key)
         if found is None:
-            definition = self.defs[name]
+            definition = self.defs.get(name)
+            if definition is None:
+                return ANY  # an unknown name, reported where it is used
             bindings = dict(zip(definition.params, args, strict=False))
             found = self.resolve(definition.body, bindings, label=name)
             self._cache[key] = found
