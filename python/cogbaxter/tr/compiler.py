@@ -82,15 +82,57 @@ class CompileError(Exception):
 _FIXED_NAMES = re.compile(
     r"\b(K\d+|TYPE\d+|SF_\w+|OP_\w+|BF_\w+|TR|TP|unify|CONS|NIL|TUPLE|STOP|STOPK|EMPTYK|resolve|"
     r"deref|IS_GROUND|identical|NUM|ORDER|make_list|list_of|nomatch|EvalError|EMPTY|GENERIC|"
-    r"type|len)\b"
+    r"TAIL|endless|type|len)\b"
 )
+
+
+_HOIST_DEPTH = 32
+"""Indentation from which nested closures become top-level functions: Python refuses more
+than 100 levels, and each goal of a conjunction, each ``not`` and each comprehension nests
+its continuation one level deeper."""
+
+_INLINE_LIST = 16
+"""Longer lists are built by a call: written out, each element nests one bracket deeper, and
+Python's parser gives up at a few hundred."""
+
+_IDENTIFIER = re.compile(r"\b[A-Za-z_]\w*")
+_PARAMETERS = frozenset({"k", *(f"a{i}" for i in range(256)), *(f"i{i}" for i in range(256))})
 
 
 class _Code:
     def __init__(self) -> None:
         self.lines: list[str] = []
+        self.hoisted: list[str] = []
         self.depth = 0
         self.counter = 0
+
+    @contextmanager
+    def closure(self, name: str, params: list[str], visible: set[str]) -> Iterator[None]:
+        """Emits ``def name(params):`` with the body generated in the ``with`` block.
+
+        Deeply nested, the body becomes a top-level function instead, called by a one-line
+        closure with the names of the enclosing scope that it uses (``visible`` are those the
+        enclosing scopes assign), so the indentation does not grow with the program.
+        """
+        if self.depth < _HOIST_DEPTH:
+            self.emit(f"def {name}({', '.join(params)}):")
+            with self.indent():
+                yield
+            return
+        lines, depth = self.lines, self.depth
+        self.lines, self.depth = [], 1
+        try:
+            yield
+            body = self.lines
+        finally:
+            self.lines, self.depth = lines, depth
+        used = {match.group() for line in body for match in _IDENTIFIER.finditer(line)}
+        free = sorted((used & visible) - set(params))
+        top = self.fresh("H")
+        self.hoisted.append(f"def {top}({', '.join([*free, *params])}):")
+        self.hoisted.extend(body)
+        self.hoisted.append("")
+        self.emit(f"def {name}({', '.join(params)}): return {top}({', '.join([*free, *params])})")
 
     def bind_fast_locals(self, def_line: int) -> None:
         """Turns the constants and helpers the function starting at ``def_line`` uses into
@@ -150,13 +192,17 @@ class _Env:
     def py(self, name: str) -> str:
         found = self.names.get(name)
         if found is None:
-            safe = "".join(ch if ch.isalnum() else "_" for ch in name)
-            found = self.code.fresh(f"V_{safe}_")
+            found = self.code.fresh(f"V_{identifier(name)}_")
             self.names[name] = found
         return found
 
     def seen(self, name: str) -> bool:
         return self.py(name) in self.assigned
+
+    def visible(self, *names: str) -> set[str]:
+        """The Python names a closure defined here may use from its enclosing scopes: the
+        assigned variables, the enclosing function's parameters and ``names``."""
+        return self.assigned | _PARAMETERS | set(names)
 
     def mark(self, name: str) -> None:
         self.assigned.add(self.py(name))
@@ -192,6 +238,15 @@ class _Ctx:
 
 
 _CLOSURE = _Ctx("return None", True, False)
+
+
+def identifier(name: str) -> str:
+    """``name`` as a Python identifier, one-to-one: ASCII letters and digits stay, ``_``
+    becomes ``__`` and any other character ``_<hex code>_`` (so ``a-b`` and ``a_b`` differ)."""
+    return "".join(
+        ch if ch.isascii() and ch.isalnum() else "__" if ch == "_" else f"_{ord(ch):x}_"
+        for ch in name
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -269,8 +324,7 @@ class Compiler:
         return name
 
     def _mangle(self, prefix: str, key: Key) -> str:
-        safe = "".join(ch if ch.isalnum() else "_" for ch in key[0])
-        return f"{prefix}_{safe}_{key[1]}_{len(self.pred_names)}"
+        return f"{prefix}_{identifier(key[0])}_{key[1]}_{len(self.pred_names)}"
 
     def relation_function(self, key: Key) -> str:
         """The Python name that implements calls to relation ``key``."""
@@ -291,7 +345,7 @@ class Compiler:
 
     def function_name(self, key: Key) -> str:
         if key in self.symbols.functions and not self.symbols.functions[key].builtin:
-            return f"F_{''.join(ch if ch.isalnum() else '_' for ch in key[0])}_{key[1]}"
+            return f"F_{identifier(key[0])}_{key[1]}"
         if key == ("now", 0):
             return "NOW"
         if key in runtime.BUILTIN_FUNCTIONS:
@@ -325,8 +379,14 @@ class Compiler:
             if key in self.static_facts or key in machine.relation_ids:
                 continue
             self.relation(key, rules)
+        for key, info in symbols.relations.items():
+            if info.kind == "rel" and key not in symbols.rules:
+                self.relation(key, [])  # declared without rules: it has no solutions
         for key, rules in symbols.function_rules.items():
             self.function(key, rules)
+        for key, function_info in symbols.functions.items():
+            if not function_info.builtin and key not in symbols.function_rules:
+                self.function(key, [])  # declared without rules: every call is an error
         self.finish()
         return machine
 
@@ -358,11 +418,11 @@ class Compiler:
 
     def finish(self) -> None:
         """Executes the generated source in the machine's namespace."""
-        source = "\n".join(self.code.lines) + "\n"
+        source = "\n".join(self.code.lines + self.code.hoisted) + "\n"
         self.machine.source += source
         exec(compile(source, "<teleor>", "exec"), self.machine.ns)
-        self.code = _Code() if not self.code.lines else self.code
         self.code.lines = []
+        self.code.hoisted = []
 
     # -- fact lookups ---------------------------------------------------------------------
 
@@ -470,9 +530,11 @@ class Compiler:
         code.emit(f"def {name}({', '.join([*params, 'k'])}):")
         with code.indent():
             if self.tco_allowed:
-                code.emit("while True:")
+                # Bounded, so that r(X) <= r(X) ends in an error instead of looping for ever.
+                code.emit("for _ in TAIL:")
                 with code.indent():
                     self._dispatch(rules, params, self._clause)
+                code.emit(f"raise endless({self.const(key[0])}, {key[1]})")
             else:
                 self._dispatch(rules, params, self._clause)
         code.bind_fast_locals(start)
@@ -673,8 +735,7 @@ class Compiler:
             code.emit(f"_r = {function}({', '.join([*args, 'STOPK'])})")
         else:
             inner = code.fresh("_g")
-            code.emit(f"def {inner}():")
-            with code.indent():
+            with code.closure(inner, [], env.visible()):
                 self.goals(goals, env, "STOPK", _CLOSURE)
             code.emit(f"_r = {inner}()")
         env.restore(saved)
@@ -782,8 +843,7 @@ class Compiler:
             self.result(f"{function}({', '.join([*args, cont])})", ctx)
             return
         continuation = code.fresh("_k")
-        code.emit(f"def {continuation}():")
-        with code.indent():
+        with code.closure(continuation, [], env.visible(cont)):
             self.goals(rest, env, cont, _CLOSURE)
         self.result(f"{function}({', '.join([*args, continuation])})", ctx)
 
@@ -829,8 +889,7 @@ class Compiler:
                 inner.append(t.Compare("=", pattern, t.Var(synthetic, goal.pos), goal.pos))
             inner.extend(flatten(condition))
         continuation = code.fresh("_s")
-        code.emit(f"def {continuation}({', '.join(names)}):")
-        with code.indent():
+        with code.closure(continuation, names, env.visible(cont)):
             self.goals(inner + rest, env, cont, _CLOSURE)
         self.result(f"N_split({subject}, {fixed!r}, {continuation})", ctx)
 
@@ -1039,6 +1098,8 @@ class Compiler:
                     pass
             items = [self.term(item, env) for item in expr.items]
             result = self.term(expr.tail, env) if expr.tail is not None else "NIL"
+            if len(items) > _INLINE_LIST:
+                return f"make_list(({', '.join(items)},), {result})"
             for item in reversed(items):
                 result = f"(CONS, {item}, {result})"
             return result
@@ -1075,16 +1136,14 @@ class Compiler:
         found = code.fresh("_acc")
         collector = code.fresh("_c")
         code.emit(f"{found} = []")
-        code.emit(f"def {collector}():")
-        with code.indent():
+        with code.closure(collector, [], env.visible(found)):
             value = self.term(expr.template, env)
             code.emit(f"{found}.append(resolve({value}))")
             code.emit("return None")
         mark = code.fresh("_m")
         code.emit(f"{mark} = len(TR)")
         inner = code.fresh("_g")
-        code.emit(f"def {inner}():")
-        with code.indent():
+        with code.closure(inner, [], env.visible(collector)):
             self.goals(goals, env, collector, _CLOSURE)
         code.emit(f"{inner}()")
         code.undo(mark)

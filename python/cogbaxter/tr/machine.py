@@ -79,6 +79,8 @@ class Machine:
             SCHED=None,
             NOW=lambda: 0.0,
             GENERIC=self._generic_lookup,
+            TAIL=range(runtime.TAIL_CALL_LIMIT),
+            endless=runtime.endless_recursion,
             math=math,
         )
         for function in [*runtime.BINARY_OPERATORS.values(), *runtime.UNARY_OPERATORS.values()]:

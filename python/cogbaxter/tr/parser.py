@@ -109,7 +109,7 @@ _CODE_TYPES = frozenset({"fun", "rel", "act", "tel", "dyn"})
 _MODES = frozenset({"!", "?", "??", "@"})
 _UPDATE_KINDS = {"remember": 1, "forget": 1, "forget_remember": 2}
 
-MAX_NESTING = 100
+MAX_NESTING = 50
 """How deeply terms, conditions and types may nest (brackets, operands, ``not``, ...).
 
 Every later stage walks the tree recursively, so a bound here keeps them all within Python's

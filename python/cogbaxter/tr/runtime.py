@@ -36,6 +36,12 @@ def ensure_recursion_limit() -> None:
         sys.setrecursionlimit(RECURSION_LIMIT)
 
 
+TAIL_CALL_LIMIT = 1_000_000
+"""How many times in a row a relation may call itself as its last goal. Such calls loop
+instead of nesting (so they never meet the recursion limit); the bound makes a relation
+that calls itself for ever, like ``r(X) <= r(X)``, end with an error."""
+
+
 STOP = ("$stop",)
 """What a barrier's continuation returns to stop the search at its first solution."""
 
@@ -62,6 +68,14 @@ def no_matching_function_rule(name: str, args: tuple[Term, ...]) -> EvalError:
     call = format_term((name, *[resolve(arg) for arg in args]))
     return EvalError(
         f"no matching rule for function call {call}", ("no_matching_function_rule", QString(call))
+    )
+
+
+def endless_recursion(name: str, arity: int) -> EvalError:
+    """The error raised when relation ``name/arity`` reaches :data:`TAIL_CALL_LIMIT`."""
+    return EvalError(
+        f"recursion too deep: {name}/{arity} called itself {TAIL_CALL_LIMIT} times in a row",
+        ("recursion_limit", QString(f"{name}/{arity}")),
     )
 
 
