@@ -16,7 +16,7 @@ import statistics
 import time
 
 from cogbaxter.tr import load
-from cogbaxter.tr.runtime import ensure_recursion_limit, stop_continuation
+from cogbaxter.tr.runtime import stop_continuation
 from cogbaxter.tr.terms import CONS, NIL, make_list
 
 PROGRAM = """\
@@ -64,7 +64,6 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=2000)
     args = parser.parse_args()
     samples, repeats = (3, 200) if args.quick else (args.samples, args.repeats)
-    ensure_recursion_limit()
 
     program = load(PROGRAM, "nrev.qlg")
     nrev = program.relation(("nrev", 2))

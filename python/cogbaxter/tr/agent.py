@@ -23,6 +23,7 @@ Time comes from the caller: pass ``now`` to :meth:`Agent.react`, or give the age
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -43,7 +44,7 @@ from cogbaxter.tr.evaluator import (
 from cogbaxter.tr.memo import MemoTable
 from cogbaxter.tr.procedures import ProcedureCode
 from cogbaxter.tr.program import Program
-from cogbaxter.tr.runtime import EvalError, ensure_recursion_limit, stop_continuation
+from cogbaxter.tr.runtime import EvalError, deep_recursion, stop_continuation
 from cogbaxter.tr.scheduler import ALL_RESOURCES, ResourceQueue, default_overlap
 from cogbaxter.tr.symbols import OVERLAP_HOOK
 from cogbaxter.tr.terms import NIL, Term, atom, format_term, intern_term, make_list, resolve
@@ -287,7 +288,9 @@ class Agent:
 
         Raises:
             ValueError: if the call is not a startable procedure with ground arguments of
-                the declared types, or the name is taken.
+                the declared types, or the name is taken (a
+                :class:`~cogbaxter.tr.program.TermError`, located in the text, when the
+                call's text does not parse).
         """
         program = self.program
         term = program.term(call) if isinstance(call, str) else intern_term(resolve(call))
@@ -353,7 +356,9 @@ class Agent:
             How many facts changed.
 
         Raises:
-            ValueError: for a fact that is not a ground percept of the declared types.
+            ValueError: for a fact that is not a ground percept of the declared types (a
+                :class:`~cogbaxter.tr.program.TermError`, located in the text, when its text
+                does not parse).
         """
         program = self.program
         wanted: dict[tuple[int, Fact], None] = {}
@@ -381,6 +386,9 @@ class Agent:
 
         Returns:
             How many facts changed.
+
+        Raises:
+            ValueError: as :meth:`set_percepts` does.
         """
         program = self.program
         forgets = [program.fact(p) for p in remove]
@@ -433,18 +441,25 @@ class Agent:
         """Re-evaluates what is due at time ``now`` (default: the agent's clock).
 
         Raises:
-            ValueError: without ``now`` and without a clock, or if time goes backwards.
+            ValueError: without ``now`` and without a clock, if the time is not finite, or if
+                it goes backwards.
             EvalError: if ``++`` updates keep changing the beliefs for 100 rounds.
         """
         if now is None:
             if self.clock is None:
                 raise ValueError("react() needs the time: pass now= or give the agent a clock")
             now = float(self.clock())
+        if not math.isfinite(now):
+            raise ValueError(f"react() needs a finite time, not {now}")
         state = self.state
         if state.time is not None and now < state.time:
             raise ValueError(f"time went backwards: {now} after {state.time}")
+        with deep_recursion():
+            return self._react(now)
+
+    def _react(self, now: float) -> Reaction:
+        state = self.state
         state.time = now
-        ensure_recursion_limit()
         errors_before = len(state.errors)
         versions = {name: task.version for name, task in state.tasks.items()}
         self._versions = versions
@@ -812,7 +827,6 @@ class Agent:
         Raises:
             SourceError: if the query does not parse or check.
         """
-        ensure_recursion_limit()
         machine = self.program.machine
         machine.bind(
             self.state.beliefs.relations,
@@ -821,7 +835,8 @@ class Agent:
             _SchedulerView(self, []),
             self.state.memo,
         )
-        names, rows = self.program.solutions(text)
+        with deep_recursion():
+            names, rows = self.program.solutions(text)
         return [dict(zip(names, row, strict=True)) for row in rows]
 
 

@@ -53,6 +53,14 @@ class ProgramError(SourceError):
         return "\n".join(parts) + f"\n{count} error{'s' if count != 1 else ''}"
 
 
+class TermError(SourceError, ValueError):
+    """A term given as text (a task call, a percept) that does not parse or is not ground.
+
+    Located in that text like every :class:`SourceError`, and a ``ValueError`` like every
+    other bad argument of the agent's methods.
+    """
+
+
 @dataclass(frozen=True)
 class Skipped:
     """A construct that was skipped because it is outside the supported subset."""
@@ -182,11 +190,14 @@ class Program:
         (``("on", "a", "b")``) wherever the API takes them.
 
         Raises:
-            SourceError: on a syntax error, a variable, or a function call.
+            TermError: on a syntax error, a variable, or a function call.
         """
         found = self._term_cache.get(text)
         if found is None:
-            found = ground_term(parse_expr(text, "<term>"), text)
+            try:
+                found = ground_term(parse_expr(text, "<term>"), text)
+            except SourceError as exc:
+                raise TermError(exc.message, exc.position, exc.line_text) from None
             if len(self._term_cache) < 100_000:  # percepts repeat: parse each text once
                 self._term_cache[text] = found
         return found
@@ -383,6 +394,7 @@ __all__ = [
     "ProgramError",
     "Skipped",
     "Summary",
+    "TermError",
     "check_text",
     "flatten",
     "ground_term",

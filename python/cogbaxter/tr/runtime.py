@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 
 from cogbaxter.errors import CogbaxterError
 from cogbaxter.tr.terms import (
@@ -30,10 +32,32 @@ limit than CPython's default; since CPython 3.11 pure-Python calls do not consum
 so a high limit is safe."""
 
 
-def ensure_recursion_limit() -> None:
-    """Raises Python's recursion limit to :data:`RECURSION_LIMIT` if it is lower."""
-    if sys.getrecursionlimit() < RECURSION_LIMIT:
-        sys.setrecursionlimit(RECURSION_LIMIT)
+_limit_lock = threading.Lock()
+_limit_users = 0
+_limit_before = 0
+
+
+@contextmanager
+def deep_recursion() -> Iterator[None]:
+    """Raises Python's recursion limit to :data:`RECURSION_LIMIT` while compiled code runs.
+
+    The limit is the process's, so it is restored only when the last user (of any thread)
+    leaves: the rest of the program (the parser included) keeps CPython's own limit.
+    """
+    global _limit_users, _limit_before  # noqa: PLW0603 - one process-wide setting
+    with _limit_lock:
+        if _limit_users == 0:
+            _limit_before = sys.getrecursionlimit()
+            if _limit_before < RECURSION_LIMIT:
+                sys.setrecursionlimit(RECURSION_LIMIT)
+        _limit_users += 1
+    try:
+        yield
+    finally:
+        with _limit_lock:
+            _limit_users -= 1
+            if _limit_users == 0 and sys.getrecursionlimit() == RECURSION_LIMIT:
+                sys.setrecursionlimit(_limit_before)
 
 
 TAIL_CALL_LIMIT = 1_000_000

@@ -27,9 +27,10 @@ Overlap = Callable[[tuple[Term, ...], tuple[Term, ...]], bool]
 
 
 def default_overlap(first: tuple[Term, ...], second: tuple[Term, ...]) -> bool:
-    """The built-in overlap test: a shared resource, or either side needing everything."""
-    if ALL_RESOURCES in first or ALL_RESOURCES in second:
-        return True
+    """The built-in overlap test: a shared resource. :data:`ALL_RESOURCES` is an ordinary
+    resource here, as in the reference: every ``tel_atomic`` call of a program without a
+    resource type needs it, so those calls exclude each other but not a task that holds
+    nothing."""
     return any(resource in second for resource in first)
 
 
