@@ -384,9 +384,6 @@ class Compiler:
                 self.relation(key, [])  # declared without rules: it has no solutions
         for key, rules in symbols.function_rules.items():
             self.function(key, rules)
-        for key, function_info in symbols.functions.items():
-            if not function_info.builtin and key not in symbols.function_rules:
-                self.function(key, [])  # declared without rules: every call is an error
         self.finish()
         return machine
 
@@ -1006,6 +1003,9 @@ class Compiler:
                 code.emit(f"if not unify({source}, {env.py(pattern.name)}): {fail}")
             return
         if isinstance(pattern, t.ListExpr):
+            if len(pattern.items) > _INLINE_LIST:
+                self._unify_long_list(source, pattern, env, fail, build)
+                return
             pattern = _list_as_cons(pattern)
         try:
             value = static_value(pattern)
@@ -1061,6 +1061,15 @@ class Compiler:
         raise CompileError(
             "this expression cannot be used as a pattern", getattr(pattern, "pos", 0)
         )
+
+    def _unify_long_list(
+        self, source: str, pattern: t.ListExpr, env: _Env, fail: str, build: bool
+    ) -> None:
+        """A long list pattern by general unification (matched cell by cell, its code would
+        nest one level per element)."""
+        value = self.term(pattern, env)
+        unbound = "" if build else f"type(deref({source})) is list or "
+        self.code.emit(f"if {unbound}not unify({source}, {value}): {fail}")
 
     # -- terms and values -----------------------------------------------------------------
 
@@ -1264,10 +1273,14 @@ def static_value(expr: t.Expr) -> Term:
 
 
 def _list_as_cons(expr: t.ListExpr) -> t.Expr:
-    result: t.Expr = expr.tail if expr.tail is not None else t.Atom(NIL, expr.pos)
-    for item in reversed(expr.items):
-        result = t.Compound(CONS, (item, result), expr.pos)
-    return result
+    """The first cell of a list pattern, ``[H,..Rest]``; the rest stays a list, so that a long
+    list is matched one cell at a time rather than as one deeply nested term."""
+    rest: t.Expr
+    if len(expr.items) > 1:
+        rest = t.ListExpr(expr.items[1:], expr.tail, expr.pos)
+    else:
+        rest = expr.tail if expr.tail is not None else t.Atom(NIL, expr.pos)
+    return t.Compound(CONS, (expr.items[0], rest), expr.pos)
 
 
 def _index_key(pattern: t.Expr) -> tuple[Any, ...] | None:

@@ -203,7 +203,13 @@ def _unescape(body: str, source: str, text: str, offset: int) -> str:
     return "".join(out)
 
 
+MAX_DIGITS = 3000
+"""The longest integer literal (within :data:`~cogbaxter.tr.runtime.MAX_INT_BITS`)."""
+
+
 def _radix_value(lexeme: str) -> int:
+    if len(lexeme) > MAX_DIGITS:
+        raise ValueError(f"more than {MAX_DIGITS} digits")
     if lexeme[:2] in ("0x", "0o", "0b"):
         return int(lexeme[2:], {"0x": 16, "0o": 8, "0b": 2}[lexeme[:2]])
     base_text, digits = lexeme.split("'", 1)
@@ -269,16 +275,30 @@ def tokenize(
             spaced = True
         else:
             if group == "int":
+                value = 0
+                if len(lexeme) > MAX_DIGITS:
+                    problem = SourceError.at(
+                        f"an integer of more than {MAX_DIGITS} digits", source, text, position
+                    )
+                    if errors is None:
+                        raise problem
+                    errors.append(problem)
+                else:
+                    value = int(lexeme)
                 token = Token(
-                    Kind.INT, lexeme, int(lexeme), position, line, column, spaced, end=found.end()
+                    Kind.INT, lexeme, value, position, line, column, spaced, end=found.end()
                 )
             elif group == "radix":
                 try:
                     value = _radix_value(lexeme)
                 except ValueError as exc:
-                    raise SourceError.at(
-                        f"malformed number {lexeme!r}: {exc}", source, text, position
-                    ) from exc
+                    problem = SourceError.at(
+                        f"malformed number {lexeme[:40]!r}: {exc}", source, text, position
+                    )
+                    if errors is None:
+                        raise problem from exc
+                    errors.append(problem)
+                    value = 0
                 token = Token(
                     Kind.INT, lexeme, value, position, line, column, spaced, end=found.end()
                 )

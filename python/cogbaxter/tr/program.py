@@ -21,7 +21,7 @@ from cogbaxter.tr.checker import Checker, check, goal_vars
 from cogbaxter.tr.compiler import CompileError, Compiler, Machine, flatten
 from cogbaxter.tr.parser import parse, parse_expr, parse_goal
 from cogbaxter.tr.procedures import ProcedureCode, compile_procedures
-from cogbaxter.tr.runtime import EvalError
+from cogbaxter.tr.runtime import EvalError, deep_recursion
 from cogbaxter.tr.symbols import PRELUDE, Key, Symbols, build_symbols
 from cogbaxter.tr.terms import (
     NIL,
@@ -370,9 +370,10 @@ def load(text: str, source: str = "<string>", skip_unsupported: bool = False) ->
         raise ProgramError(errors)
     compiler = Compiler(symbols)
     try:
-        machine = compiler.compile_program()
-        procedures = compile_procedures(symbols, compiler)
-        initial = tuple(compiler.initial_dyn_facts())
+        with deep_recursion():  # constants may be long lists, compared when pooled
+            machine = compiler.compile_program()
+            procedures = compile_procedures(symbols, compiler)
+            initial = tuple(compiler.initial_dyn_facts())
     except CompileError as exc:
         raise ProgramError([SourceError.at(str(exc), source, text, exc.pos)]) from exc
     return Program(source, text, symbols, machine, procedures, tuple(warnings), initial, compiler)

@@ -26,10 +26,11 @@ from cogbaxter.tr.terms import (
     resolve,
 )
 
-RECURSION_LIMIT = 50_000
+RECURSION_LIMIT = 20_000
 """Compiled relations nest a Python call per pending goal, so deep recursion needs a higher
-limit than CPython's default; since CPython 3.11 pure-Python calls do not consume the C stack,
-so a high limit is safe."""
+limit than CPython's default. Since CPython 3.11 pure-Python calls do not consume the C stack,
+but comparing two terms does (a list nests one level per element), and with an 8 MB stack
+that overflows somewhere past 30,000 levels: the limit stays well below."""
 
 
 _limit_lock = threading.Lock()
@@ -190,6 +191,20 @@ def integer(value: Term, where: str) -> int:
     return found
 
 
+MAX_INT_BITS = 10_000
+"""The largest integer arithmetic may produce (about 3,000 digits): a bound on the time and
+memory one ``**``, ``*`` or ``<<`` can take, and within what Python will print."""
+
+
+def _bounded(value: int | float, expression: Callable[[], str]) -> int | float:
+    if type(value) is int and value.bit_length() > MAX_INT_BITS:
+        raise EvalError(
+            f"integer overflow in {expression()}: more than {MAX_INT_BITS} bits",
+            ("arithmetic_overflow", QString(expression())),
+        )
+    return value
+
+
 def _domain(expression: str) -> EvalError:
     return EvalError(
         f"arithmetic domain error in {expression}",
@@ -209,7 +224,9 @@ def sub(a: Term, b: Term) -> int | float:
 
 def mul(a: Term, b: Term) -> int | float:
     """``A * B``."""
-    return number(a, "*") * number(b, "*")
+    x = number(a, "*")
+    y = number(b, "*")
+    return _bounded(x * y, lambda: f"{x} * {y}")
 
 
 def div(a: Term, b: Term) -> int | float:
@@ -255,12 +272,18 @@ def power(a: Term, b: Term) -> int | float:
     """``A ** B``."""
     x = number(a, "**")
     y = number(b, "**")
-    if type(x) is int and type(y) is int and y < 0:
-        return float(x) ** y
+    if type(x) is int and type(y) is int:
+        if y < 0:
+            x = float(x)
+        elif (abs(x).bit_length() - 1) * y > MAX_INT_BITS:
+            return _bounded(1 << (MAX_INT_BITS + 1), lambda: f"{x} ** {y}")
     try:
-        return x**y
+        value = x**y
     except (OverflowError, ZeroDivisionError) as exc:
         raise _domain(f"{x} ** {y}") from exc
+    if type(value) is complex:  # a negative number to a fractional power
+        raise _domain(f"{x} ** {y}")
+    return _bounded(value, lambda: f"{x} ** {y}")
 
 
 def negate(a: Term) -> int | float:
@@ -280,12 +303,22 @@ def bit_or(a: Term, b: Term) -> int:
 
 def shift_left(a: Term, b: Term) -> int:
     """``A << B``."""
-    return integer(a, "<<") << integer(b, "<<")
+    x = integer(a, "<<")
+    y = integer(b, "<<")
+    if y < 0:
+        raise _domain(f"{x} << {y}")
+    if x and x.bit_length() + y > MAX_INT_BITS:
+        return _bounded(1 << (MAX_INT_BITS + 1), lambda: f"{x} << {y}")  # type: ignore[return-value]
+    return x << y
 
 
 def shift_right(a: Term, b: Term) -> int:
     """``A >> B``."""
-    return integer(a, ">>") >> integer(b, ">>")
+    x = integer(a, ">>")
+    y = integer(b, ">>")
+    if y < 0:
+        raise _domain(f"{x} >> {y}")
+    return x >> y
 
 
 def complement(a: Term) -> int:
@@ -379,7 +412,7 @@ def _prod(a: Term) -> int | float:
         raise EvalError("prod needs a list of numbers", ("type_error", QString("prod")))
     total: int | float = 1
     for item in items:
-        total *= number(item, "prod")
+        total = _bounded(total * number(item, "prod"), lambda: "prod")
     return total
 
 

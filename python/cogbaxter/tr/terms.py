@@ -75,9 +75,20 @@ def intern_term(term: Term) -> Term:
         return sys.intern(term)
     if kind is int or kind is float or kind is QString:
         return term
-    if kind is tuple and term and type(term[0]) is str:
-        return (sys.intern(term[0]), *(intern_term(arg) for arg in term[1:]))
-    raise ValueError(f"not a ground term: {term!r}")
+    if kind is not tuple or not term or type(term[0]) is not str:
+        raise ValueError(f"not a ground term: {term!r}")
+    if term[0] != CONS:
+        try:
+            return (sys.intern(term[0]), *(intern_term(arg) for arg in term[1:]))
+        except RecursionError:
+            raise ValueError("a term nested too deeply") from None
+    items = []
+    while type(term) is tuple and term and term[0] == CONS:  # the spine, without recursion
+        if len(term) != 3:
+            raise ValueError(f"a list cell needs a head and a tail: {term!r}"[:200])
+        items.append(intern_term(term[1]))
+        term = term[2]
+    return make_list(items, intern_term(term))
 
 
 def deref(term: Term) -> Term:
@@ -271,6 +282,8 @@ def _format(term: Term, names: dict[int, str]) -> str:
     if kind is str:
         return format_atom(term)
     if kind is int or kind is float:
+        if kind is int and term.bit_length() > 14_000:  # Python refuses to print it
+            return f"<an integer of {term.bit_length()} bits>"
         return repr(term)
     if kind is QString:
         return '"' + term.text.replace("\\", "\\\\").replace('"', '\\"') + '"'
