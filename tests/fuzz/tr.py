@@ -109,7 +109,7 @@ def _huge(rng: random.Random) -> bytes:
 def mutate(rng: random.Random, text: bytes, donors: tuple[bytes, ...] = PROGRAMS) -> bytes:
     """One to four random mutations of ``text``."""
     for _ in range(rng.randint(1, 4)):
-        tokens = _tokens(text)
+        tokens = _tokens(text) or [rng.choice(_VOCABULARY)]
         places = _significant(tokens)
         here = rng.choice(places)
         kind = rng.randrange(11)

@@ -20,7 +20,15 @@ from collections.abc import Iterable, Iterator
 from cogbaxter.errors import SourceError
 from cogbaxter.tr import tree as t
 from cogbaxter.tr.symbols import OVERLAP_HOOK, Key, Symbols
-from cogbaxter.tr.types import AnyType, ListType, Type, constant_value
+from cogbaxter.tr.types import (
+    AnyType,
+    Builtin,
+    EnumType,
+    ListType,
+    RangeType,
+    Type,
+    constant_value,
+)
 
 _NUMERIC = frozenset({"<", ">", "=<", ">="})
 
@@ -548,13 +556,20 @@ class Checker:
                     f"constant {shown} is not of type {kind} (argument {position} of {what})",
                     arg.pos,
                 )
-        elif isinstance(arg, t.ListExpr):
+        elif isinstance(arg, t.ListExpr | t.TupleExpr | t.Compound):
+            if isinstance(arg, t.Compound) and (arg.name, len(arg.args)) in self.symbols.functions:
+                return  # a function call: its value is checked when it is computed
             resolved = kind
             while hasattr(resolved, "resolve"):
                 resolved = resolved.resolve()  # type: ignore[attr-defined]
-            if isinstance(resolved, ListType):
+            if isinstance(resolved, ListType) and isinstance(arg, t.ListExpr):
                 for item in arg.items:
                     self._check_constant(item, resolved.element, what, position)
+            elif isinstance(resolved, Builtin | EnumType | RangeType):
+                shape = {t.ListExpr: "a list", t.TupleExpr: "a tuple"}.get(type(arg), "a term")
+                self.error(
+                    f"{shape} is not of type {kind} (argument {position} of {what})", arg.pos
+                )
 
     # -- resources ------------------------------------------------------------------------
 

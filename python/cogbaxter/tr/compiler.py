@@ -448,6 +448,11 @@ class Compiler:
                 code.deref_into(arg, arg)
             for i, arg in enumerate(args):
                 code.emit(f"u{i} = type({arg}) is list")
+            # A structure where the type admits none (passed through a variable of a wider
+            # type) matches no fact; it may hold unbound variables, so it cannot be hashed.
+            misfits = [f"type({arg}) is tuple" for i, arg in enumerate(args) if not compound[i]]
+            if misfits:
+                code.emit(f"if {' or '.join(misfits)}: return None")
             slow = [
                 f"type({arg}) is tuple or type({arg}) is float"
                 for i, arg in enumerate(args)

@@ -336,3 +336,30 @@ def test_long_list_patterns_match_without_deep_code() -> None:
     assert agent.query(f"r([{ones}, 5], X)") == [{"X": 5}]
     assert agent.query(f"r([4, {ones}], X)") == [{"X": 4}]
     assert agent.query("s(X)") == []
+
+
+def test_a_structure_where_the_type_admits_none_is_a_located_error() -> None:
+    text = (
+        HEAD
+        + "def block ::= a | b\ntel_percept on(block, block)\nrel r(block)\nr(B) <= on([B], _)\n"
+    )
+    error = _load_error(text)
+    assert error.message == "a list is not of type block (argument 1 of on/2)"
+    assert _where(error) == (6, 12)
+
+
+def test_a_structure_passed_through_a_wider_type_matches_no_fact() -> None:
+    """A list holding an unbound variable reaches a lookup of atoms through a variable of type
+    term; it cannot be hashed, and must simply not match."""
+    agent = _agent(
+        "def block ::= a | b\ntel_percept on(block, block)\nrel r(?term)\nr([X])\n"
+        "rel k(block)\nk(a)\nk(b)\n" + GUARDED.format(guard="r(L) & on(L, _)"),
+        percepts=("on(a, b)", "p(1)"),
+    )
+    assert agent.query("r(L) & on(L, Y)") == []
+    assert agent.query("r(L) & on(Y, L)") == []
+    assert agent.query("r(L) & k(L)") == []
+    agent.start_task("t(1)")
+    reaction = agent.react(now=0.0)
+    assert reaction.errors == ()
+    assert reaction.actions == {"task1": ()}
