@@ -557,8 +557,10 @@ class Checker:
                     arg.pos,
                 )
         elif isinstance(arg, t.ListExpr | t.TupleExpr | t.Compound):
-            if isinstance(arg, t.Compound) and (arg.name, len(arg.args)) in self.symbols.functions:
-                return  # a function call: its value is checked when it is computed
+            if isinstance(arg, t.Compound) and (
+                (arg.name, len(arg.args)) not in self.symbols.constructors
+            ):
+                return  # a function call (checked when computed), or reported as undefined
             resolved = kind
             while hasattr(resolved, "resolve"):
                 resolved = resolved.resolve()  # type: ignore[attr-defined]
