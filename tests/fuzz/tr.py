@@ -142,7 +142,7 @@ def mutate(rng: random.Random, text: bytes, donors: tuple[bytes, ...] = PROGRAMS
             del lines[first : first + rng.randint(1, 4)]
             text = b"\n".join(lines)
             continue
-        else:
+        elif len(tokens[here]) < 1000:  # inputs stay below a few megabytes
             count = rng.choice([2, 10, 99, 100, 300])
             tokens[here] = b" & ".join([tokens[here]] * count)
         text = b"".join(tokens)

@@ -826,6 +826,7 @@ class Agent:
 
         Raises:
             SourceError: if the query does not parse or check.
+            EvalError: if it fails at run time (recursion too deep included).
         """
         machine = self.program.machine
         machine.bind(
@@ -836,7 +837,10 @@ class Agent:
             self.state.memo,
         )
         with deep_recursion():
-            names, rows = self.program.solutions(text)
+            try:
+                names, rows = self.program.solutions(text)
+            except RecursionError:
+                raise EvalError("recursion too deep", ("recursion_limit",)) from None
         return [dict(zip(names, row, strict=True)) for row in rows]
 
 

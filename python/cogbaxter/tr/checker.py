@@ -19,6 +19,7 @@ from collections.abc import Iterable, Iterator
 
 from cogbaxter.errors import SourceError
 from cogbaxter.tr import tree as t
+from cogbaxter.tr.lexer import MAX_ERRORS
 from cogbaxter.tr.symbols import OVERLAP_HOOK, Key, Symbols
 from cogbaxter.tr.types import (
     AnyType,
@@ -108,7 +109,8 @@ class Checker:
         self.errors = symbols.errors if source is None else []
 
     def error(self, message: str, pos: int) -> None:
-        self.errors.append(SourceError.at(message, self.source, self.text, pos))
+        if len(self.errors) < MAX_ERRORS:
+            self.errors.append(SourceError.at(message, self.source, self.text, pos))
 
     # -- entry point ----------------------------------------------------------------------
 

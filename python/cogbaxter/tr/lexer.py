@@ -203,6 +203,10 @@ def _unescape(body: str, source: str, text: str, offset: int) -> str:
     return "".join(out)
 
 
+MAX_ERRORS = 100
+"""Errors reported for one text at most: each costs a scan of the text for its position, and
+a listing of thousands helps nobody."""
+
 MAX_DIGITS = 3000
 """The longest integer literal (within :data:`~cogbaxter.tr.runtime.MAX_INT_BITS`)."""
 
@@ -226,12 +230,13 @@ def tokenize(
 ) -> list[Token]:
     """Splits ``text`` into tokens, ending with one END token.
 
-    With an ``errors`` list, bad characters are reported there and skipped so that the rest
-    of the text is still tokenized; without one the first is raised.
+    With an ``errors`` list, bad characters, escapes and numbers are reported there and
+    skipped so that the rest of the text is still tokenized (up to :data:`MAX_ERRORS`
+    errors); without one the first is raised.
 
     Raises:
         SourceError: on a character that starts no token, an unterminated string or quoted
-            atom, or a malformed number (when ``errors`` is None).
+            atom, an unknown escape or a malformed number (when ``errors`` is None).
     """
     tokens: list[Token] = []
     position = 0
@@ -240,7 +245,20 @@ def tokenize(
     spaced = True
     length = len(text)
     match = _TOKEN_RE.match
-    while position < length:
+
+    def report(problem: SourceError) -> None:
+        if errors is None:
+            raise problem
+        errors.append(problem)
+
+    def unescape(body: str, offset: int) -> str:
+        try:
+            return _unescape(body, source, text, offset)
+        except SourceError as problem:
+            report(problem)
+            return body
+
+    while position < length and (errors is None or len(errors) < MAX_ERRORS):
         found = match(text, position)
         if found is None:
             char = text[position]
@@ -253,9 +271,7 @@ def tokenize(
                 )
             else:
                 problem = SourceError.at(f"unexpected character {char!r}", source, text, position)
-            if errors is None:
-                raise problem
-            errors.append(problem)
+            report(problem)
             position += 1
             spaced = True
             continue
@@ -277,12 +293,11 @@ def tokenize(
             if group == "int":
                 value = 0
                 if len(lexeme) > MAX_DIGITS:
-                    problem = SourceError.at(
-                        f"an integer of more than {MAX_DIGITS} digits", source, text, position
+                    report(
+                        SourceError.at(
+                            f"an integer of more than {MAX_DIGITS} digits", source, text, position
+                        )
                     )
-                    if errors is None:
-                        raise problem
-                    errors.append(problem)
                 else:
                     value = int(lexeme)
                 token = Token(
@@ -292,12 +307,11 @@ def tokenize(
                 try:
                     value = _radix_value(lexeme)
                 except ValueError as exc:
-                    problem = SourceError.at(
-                        f"malformed number {lexeme[:40]!r}: {exc}", source, text, position
+                    report(
+                        SourceError.at(
+                            f"malformed number {lexeme[:40]!r}: {exc}", source, text, position
+                        )
                     )
-                    if errors is None:
-                        raise problem from exc
-                    errors.append(problem)
                     value = 0
                 token = Token(
                     Kind.INT, lexeme, value, position, line, column, spaced, end=found.end()
@@ -322,12 +336,12 @@ def tokenize(
                     Kind.ATOM, lexeme, None, position, line, column, spaced, end=found.end()
                 )
             elif group == "qatom":
-                name = _unescape(lexeme[1:-1].replace("''", "'"), source, text, position + 1)
+                name = unescape(lexeme[1:-1].replace("''", "'"), position + 1)
                 token = Token(
                     Kind.ATOM, name, None, position, line, column, spaced, True, end=found.end()
                 )
             elif group == "string":
-                value_text = _unescape(lexeme[1:-1], source, text, position + 1)
+                value_text = unescape(lexeme[1:-1], position + 1)
                 token = Token(
                     Kind.STRING, value_text, None, position, line, column, spaced, end=found.end()
                 )

@@ -15,7 +15,7 @@ from typing import NoReturn, TypeVar
 
 from cogbaxter.errors import SourceError
 from cogbaxter.tr import tree as t
-from cogbaxter.tr.lexer import Kind, Token, tokenize
+from cogbaxter.tr.lexer import MAX_ERRORS, Kind, Token, tokenize
 
 _R = TypeVar("_R")
 
@@ -235,6 +235,8 @@ class Parser:
         starts = self._item_starts()
         bounds = [*starts, len(self.tokens) - 1]
         for begin, end in itertools.pairwise(bounds):
+            if len(self.errors) >= MAX_ERRORS:
+                break
             self.index = begin
             self.stop = end
             last = self.tokens[end - 1]
@@ -987,14 +989,12 @@ class Parser:
 
 
 def parse(text: str, source: str = "<string>") -> tuple[t.ProgramTree, list[SourceError]]:
-    """Parses a program; returns its tree and every syntax error found.
+    """Parses a program; returns its tree and the syntax errors found (the first
+    :data:`~cogbaxter.tr.lexer.MAX_ERRORS`; parsing stops there).
 
     Items with a syntax error are left out of the tree. Constructs outside the supported
     subset appear as :class:`~cogbaxter.tr.tree.Unsupported` items, or in the tree's
     ``unsupported`` list when they sit inside a TR rule's ``++`` part.
-
-    Raises:
-        SourceError: when the text cannot even be split into tokens.
     """
     parser = Parser(text, source)
     program = parser.parse()

@@ -10,6 +10,7 @@ from dataclasses import dataclass, field, replace
 
 from cogbaxter.errors import SourceError
 from cogbaxter.tr import tree as t
+from cogbaxter.tr.lexer import MAX_ERRORS
 from cogbaxter.tr.types import ANY, BUILTIN_TYPE_NAMES, Type, TypeTable
 
 Key = tuple[str, int]
@@ -141,8 +142,9 @@ class Symbols:
     errors: list[SourceError] = field(default_factory=list)
 
     def error(self, message: str, pos: int) -> None:
-        """Records an error at a source offset."""
-        self.errors.append(SourceError.at(message, self.source, self.text, pos))
+        """Records an error at a source offset (the first :data:`MAX_ERRORS` only)."""
+        if len(self.errors) < MAX_ERRORS:
+            self.errors.append(SourceError.at(message, self.source, self.text, pos))
 
     def arities(self, name: str) -> list[int]:
         """The arities ``name`` has anywhere in the program (for arity-mismatch messages)."""

@@ -363,3 +363,23 @@ def test_a_structure_passed_through_a_wider_type_matches_no_fact() -> None:
     reaction = agent.react(now=0.0)
     assert reaction.errors == ()
     assert reaction.actions == {"task1": ()}
+
+
+@pytest.mark.parametrize("quote", ['"', "'"])
+def test_an_unknown_escape_is_a_program_error(quote: str) -> None:
+    error = _load_error(f"rel r(?term)\nr(X) <= X = {quote}\\q{quote}\n")
+    assert error.message == "unknown escape '\\q'"
+    assert _where(error) == (2, 15)
+
+
+def test_a_text_full_of_errors_reports_the_first_hundred() -> None:
+    text = "\x01\n" * 5000 + "r(X) <= \n" * 5000
+    error = _load_error(text)
+    assert len(error.errors) == 100
+    assert _where(error) == (1, 1)
+
+
+def test_a_cyclic_term_in_a_query_is_an_eval_error() -> None:
+    agent = _agent("def t ::= f(term)\n")
+    with pytest.raises(tr.EvalError, match="recursion too deep"):
+        agent.query("X = f(X)")
