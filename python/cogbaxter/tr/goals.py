@@ -439,19 +439,15 @@ class GoalCompiler:
                 result = code.fresh("_t")
                 code.emit(f"{result} = {self.function_name(key)}({', '.join(args)})")
                 return result
-            if is_pattern(expr, self.symbols):
-                try:
-                    return self.const(static_value(expr))
-                except NotStaticError:
-                    pass
+            constant = self._constant(expr)
+            if constant is not None:
+                return constant
             args = [self.term(arg, env) for arg in expr.args]
             return f"({', '.join([self.const(atom(expr.name)), *args])},)"
         if isinstance(expr, t.ListExpr):
-            if is_pattern(expr, self.symbols):
-                try:
-                    return self.const(static_value(expr))
-                except NotStaticError:
-                    pass
+            constant = self._constant(expr)
+            if constant is not None:
+                return constant
             items = [self.term(item, env) for item in expr.items]
             result = self.term(expr.tail, env) if expr.tail is not None else "NIL"
             if len(items) > INLINE_LIST:
@@ -478,6 +474,15 @@ class GoalCompiler:
         if isinstance(expr, t.Comprehension):
             return self.comprehension(expr, env)
         raise CompileError("unsupported expression", getattr(expr, "pos", 0))
+
+    def _constant(self, expr: t.Expr) -> str | None:
+        """The pooled constant of a data term without variables, or None."""
+        if not is_pattern(expr, self.symbols):
+            return None
+        try:
+            return self.const(static_value(expr))
+        except NotStaticError:
+            return None
 
     def comprehension(self, expr: t.Comprehension, env: Env) -> str:
         code = self.code

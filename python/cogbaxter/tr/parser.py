@@ -10,7 +10,8 @@ the next item, so one pass reports every syntax error.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import NoReturn, TypeVar
 
 from cogbaxter.errors import SourceError
@@ -186,8 +187,18 @@ class Parser:
             None,
         )
 
+    @contextmanager
+    def nested(self) -> Iterator[None]:
+        """One level of nesting, and any that a left-associative chain adds inside it."""
+        self.nest()
+        entered = self.depth
+        try:
+            yield
+        finally:
+            self.depth = entered - 1
+
     def nest(self) -> None:
-        """Enters one level of nesting (the caller leaves it by decrementing ``depth``)."""
+        """Enters one level of nesting (left by :meth:`nested`)."""
         self.depth += 1
         if self.depth > MAX_NESTING:
             token = self.peek()
@@ -411,11 +422,8 @@ class Parser:
         return t.TName(token.text, tuple(args), token.offset)
 
     def type_expr(self) -> t.TypeExpr:
-        self.nest()
-        try:
+        with self.nested():
             return self._type_expr()
-        finally:
-            self.depth -= 1
 
     def _type_expr(self) -> t.TypeExpr:
         token = self.peek()
@@ -719,11 +727,8 @@ class Parser:
         return False
 
     def a_condition(self) -> t.Goal:
-        self.nest()
-        try:
+        with self.nested():
             return self._a_condition()
-        finally:
-            self.depth -= 1
 
     def _a_condition(self) -> t.Goal:
         token = self.peek()
@@ -839,12 +844,8 @@ class Parser:
     # -- terms ----------------------------------------------------------------------------
 
     def expr(self, max_precedence: int = 600) -> t.Expr:
-        self.nest()
-        entered = self.depth
-        try:
+        with self.nested():
             return self._expr(max_precedence)
-        finally:
-            self.depth = entered - 1
 
     def _expr(self, max_precedence: int) -> t.Expr:
         left = self.prefix_expr()
