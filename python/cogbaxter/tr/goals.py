@@ -402,6 +402,8 @@ class GoalCompiler:
             with code.indent():
                 for index, sub in enumerate(args, start=1):
                     self._match_element(f"{target}[{index}]", sub, env, fail, build)
+                if not args:
+                    code.emit("pass")  # the empty tuple: the test is the whole match
             code.emit("else:")
             with code.indent():
                 code.emit(fail)

@@ -383,3 +383,10 @@ def test_a_cyclic_term_in_a_query_is_an_eval_error() -> None:
     agent = _agent("def t ::= f(term)\n")
     with pytest.raises(tr.EvalError, match="recursion too deep"):
         agent.query("X = f(X)")
+
+
+def test_the_empty_tuple_as_a_pattern_compiles() -> None:
+    agent = _agent("rel r(?term)\nr(X) <= q(_) & () = X\nrel s(term)\ns(()) <= q(_)\n")
+    assert agent.query("r(X)") == [{"X": ("$tuple",)}]
+    assert agent.query("s(())") == [{}]
+    assert agent.query("s(1)") == []
