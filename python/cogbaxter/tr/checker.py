@@ -19,8 +19,17 @@ from collections.abc import Iterable, Iterator
 
 from cogbaxter.errors import SourceError
 from cogbaxter.tr import tree as t
+from cogbaxter.tr.lexer import MAX_ERRORS
 from cogbaxter.tr.symbols import OVERLAP_HOOK, Key, Symbols
-from cogbaxter.tr.types import AnyType, ListType, Type, constant_value
+from cogbaxter.tr.types import (
+    AnyType,
+    Builtin,
+    EnumType,
+    ListType,
+    RangeType,
+    Type,
+    constant_value,
+)
 
 _NUMERIC = frozenset({"<", ">", "=<", ">="})
 
@@ -100,7 +109,8 @@ class Checker:
         self.errors = symbols.errors if source is None else []
 
     def error(self, message: str, pos: int) -> None:
-        self.errors.append(SourceError.at(message, self.source, self.text, pos))
+        if len(self.errors) < MAX_ERRORS:
+            self.errors.append(SourceError.at(message, self.source, self.text, pos))
 
     # -- entry point ----------------------------------------------------------------------
 
@@ -548,13 +558,22 @@ class Checker:
                     f"constant {shown} is not of type {kind} (argument {position} of {what})",
                     arg.pos,
                 )
-        elif isinstance(arg, t.ListExpr):
+        elif isinstance(arg, t.ListExpr | t.TupleExpr | t.Compound):
+            if isinstance(arg, t.Compound) and (
+                (arg.name, len(arg.args)) not in self.symbols.constructors
+            ):
+                return  # a function call (checked when computed), or reported as undefined
             resolved = kind
             while hasattr(resolved, "resolve"):
                 resolved = resolved.resolve()  # type: ignore[attr-defined]
-            if isinstance(resolved, ListType):
+            if isinstance(resolved, ListType) and isinstance(arg, t.ListExpr):
                 for item in arg.items:
                     self._check_constant(item, resolved.element, what, position)
+            elif isinstance(resolved, Builtin | EnumType | RangeType):
+                shape = {t.ListExpr: "a list", t.TupleExpr: "a tuple"}.get(type(arg), "a term")
+                self.error(
+                    f"{shape} is not of type {kind} (argument {position} of {what})", arg.pos
+                )
 
     # -- resources ------------------------------------------------------------------------
 

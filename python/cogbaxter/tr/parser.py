@@ -10,12 +10,13 @@ the next item, so one pass reports every syntax error.
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from typing import NoReturn, TypeVar
 
 from cogbaxter.errors import SourceError
 from cogbaxter.tr import tree as t
-from cogbaxter.tr.lexer import Kind, Token, tokenize
+from cogbaxter.tr.lexer import MAX_ERRORS, Kind, Token, tokenize
 
 _R = TypeVar("_R")
 
@@ -109,6 +110,12 @@ _CODE_TYPES = frozenset({"fun", "rel", "act", "tel", "dyn"})
 _MODES = frozenset({"!", "?", "??", "@"})
 _UPDATE_KINDS = {"remember": 1, "forget": 1, "forget_remember": 2}
 
+MAX_NESTING = 50
+"""How deeply terms, conditions and types may nest (brackets, operands, ``not``, ...).
+
+Every later stage walks the tree recursively, so a bound here keeps them all within Python's
+default recursion limit; real programs nest a dozen levels at most."""
+
 
 class _AbandonItemError(Exception):
     """Raised inside an item to abandon it (syntax error or unsupported construct)."""
@@ -117,6 +124,10 @@ class _AbandonItemError(Exception):
         super().__init__()
         self.error = error
         self.unsupported = unsupported
+
+
+class _TooDeepError(_AbandonItemError):
+    """Nesting over :data:`MAX_NESTING`: abandons the item, never retried another way."""
 
 
 class Parser:
@@ -131,6 +142,7 @@ class Parser:
         self.stop = 0
         self.end_token = self.tokens[-1]
         self.no_concat = 0
+        self.depth = 0
         self.unsupported: list[t.Unsupported] = []
 
     # -- token access ---------------------------------------------------------------------
@@ -175,6 +187,31 @@ class Parser:
             None,
         )
 
+    @contextmanager
+    def nested(self) -> Iterator[None]:
+        """One level of nesting, and any that a left-associative chain adds inside it."""
+        self.nest()
+        entered = self.depth
+        try:
+            yield
+        finally:
+            self.depth = entered - 1
+
+    def nest(self) -> None:
+        """Enters one level of nesting (left by :meth:`nested`)."""
+        self.depth += 1
+        if self.depth > MAX_NESTING:
+            token = self.peek()
+            raise _TooDeepError(
+                SourceError.at(
+                    f"nested more than {MAX_NESTING} levels deep",
+                    self.source,
+                    self.text,
+                    token.offset,
+                ),
+                None,
+            )
+
     def unsupported_here(self, what: str, offset: int) -> NoReturn:
         raise _AbandonItemError(None, t.Unsupported(what, offset))
 
@@ -209,6 +246,8 @@ class Parser:
         starts = self._item_starts()
         bounds = [*starts, len(self.tokens) - 1]
         for begin, end in itertools.pairwise(bounds):
+            if len(self.errors) >= MAX_ERRORS:
+                break
             self.index = begin
             self.stop = end
             last = self.tokens[end - 1]
@@ -383,6 +422,10 @@ class Parser:
         return t.TName(token.text, tuple(args), token.offset)
 
     def type_expr(self) -> t.TypeExpr:
+        with self.nested():
+            return self._type_expr()
+
+    def _type_expr(self) -> t.TypeExpr:
         token = self.peek()
         if token.kind is Kind.VAR:
             self.advance()
@@ -684,6 +727,10 @@ class Parser:
         return False
 
     def a_condition(self) -> t.Goal:
+        with self.nested():
+            return self._a_condition()
+
+    def _a_condition(self) -> t.Goal:
         token = self.peek()
         if token.kind is Kind.ATOM and not token.quoted:
             if token.text == "forall":
@@ -729,6 +776,8 @@ class Parser:
                 self.expect(")")
                 if not self._continues_a_term(self.peek()):
                     return inner
+            except _TooDeepError:
+                raise
             except _AbandonItemError:
                 pass
             self.index = saved
@@ -795,6 +844,10 @@ class Parser:
     # -- terms ----------------------------------------------------------------------------
 
     def expr(self, max_precedence: int = 600) -> t.Expr:
+        with self.nested():
+            return self._expr(max_precedence)
+
+    def _expr(self, max_precedence: int) -> t.Expr:
         left = self.prefix_expr()
         while True:
             token = self.peek()
@@ -817,6 +870,7 @@ class Parser:
             right_max = precedence if associativity == "xfy" else precedence - 1
             right = self.expr(right_max)
             left = t.BinOp(op, left, right, token.offset)
+            self.nest()  # a left-associative chain nests its earlier operands
             if associativity == "xfx":
                 max_precedence = precedence - 1
         return left
@@ -936,14 +990,12 @@ class Parser:
 
 
 def parse(text: str, source: str = "<string>") -> tuple[t.ProgramTree, list[SourceError]]:
-    """Parses a program; returns its tree and every syntax error found.
+    """Parses a program; returns its tree and the syntax errors found (the first
+    :data:`~cogbaxter.tr.lexer.MAX_ERRORS`; parsing stops there).
 
     Items with a syntax error are left out of the tree. Constructs outside the supported
     subset appear as :class:`~cogbaxter.tr.tree.Unsupported` items, or in the tree's
     ``unsupported`` list when they sit inside a TR rule's ``++`` part.
-
-    Raises:
-        SourceError: when the text cannot even be split into tokens.
     """
     parser = Parser(text, source)
     program = parser.parse()

@@ -21,7 +21,7 @@ from cogbaxter.tr.checker import Checker, check, goal_vars
 from cogbaxter.tr.compiler import CompileError, Compiler, Machine, flatten
 from cogbaxter.tr.parser import parse, parse_expr, parse_goal
 from cogbaxter.tr.procedures import ProcedureCode, compile_procedures
-from cogbaxter.tr.runtime import EvalError
+from cogbaxter.tr.runtime import EvalError, deep_recursion
 from cogbaxter.tr.symbols import PRELUDE, Key, Symbols, build_symbols
 from cogbaxter.tr.terms import (
     NIL,
@@ -51,6 +51,14 @@ class ProgramError(SourceError):
         parts = [SourceError._render(error) for error in self.errors]
         count = len(self.errors)
         return "\n".join(parts) + f"\n{count} error{'s' if count != 1 else ''}"
+
+
+class TermError(SourceError, ValueError):
+    """A term given as text (a task call, a percept) that does not parse or is not ground.
+
+    Located in that text like every :class:`SourceError`, and a ``ValueError`` like every
+    other bad argument of the agent's methods.
+    """
 
 
 @dataclass(frozen=True)
@@ -182,11 +190,14 @@ class Program:
         (``("on", "a", "b")``) wherever the API takes them.
 
         Raises:
-            SourceError: on a syntax error, a variable, or a function call.
+            TermError: on a syntax error, a variable, or a function call.
         """
         found = self._term_cache.get(text)
         if found is None:
-            found = ground_term(parse_expr(text, "<term>"), text)
+            try:
+                found = ground_term(parse_expr(text, "<term>"), text)
+            except SourceError as exc:
+                raise TermError(exc.message, exc.position, exc.line_text) from None
             if len(self._term_cache) < 100_000:  # percepts repeat: parse each text once
                 self._term_cache[text] = found
         return found
@@ -359,9 +370,10 @@ def load(text: str, source: str = "<string>", skip_unsupported: bool = False) ->
         raise ProgramError(errors)
     compiler = Compiler(symbols)
     try:
-        machine = compiler.compile_program()
-        procedures = compile_procedures(symbols, compiler)
-        initial = tuple(compiler.initial_dyn_facts())
+        with deep_recursion():  # constants may be long lists, compared when pooled
+            machine = compiler.compile_program()
+            procedures = compile_procedures(symbols, compiler)
+            initial = tuple(compiler.initial_dyn_facts())
     except CompileError as exc:
         raise ProgramError([SourceError.at(str(exc), source, text, exc.pos)]) from exc
     return Program(source, text, symbols, machine, procedures, tuple(warnings), initial, compiler)
@@ -383,6 +395,7 @@ __all__ = [
     "ProgramError",
     "Skipped",
     "Summary",
+    "TermError",
     "check_text",
     "flatten",
     "ground_term",
