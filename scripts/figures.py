@@ -117,8 +117,6 @@ def hierarchy_figure(out: Path) -> None:
         1.15,
         "spatial",
         "the mind's eye: a Bullet scene of the blocks it believes in",
-        NEXT,
-        dashed=True,
     )
     controllers = [
         Box(
@@ -128,8 +126,6 @@ def hierarchy_figure(out: Path) -> None:
             1.15,
             f"{arm}_controller",
             f"servos the {arm} arm on what its hand camera sees",
-            NEXT,
-            dashed=True,
         )
         for arm, x in (("left", 2.4), ("right", 9.6))
     ]
@@ -211,7 +207,6 @@ def hierarchy_figure(out: Path) -> None:
     legend = [
         ("sensing φ, upwards", UP),
         ("acting ψ, downwards", DOWN),
-        ("dashed: being built next", INK),
     ]
     for i, (text, color) in enumerate(legend):
         ax.text(11.9, 10.0 - 0.3 * i, text, color=color, fontsize=8.5, ha="right", va="top")
@@ -222,18 +217,21 @@ def hierarchy_figure(out: Path) -> None:
 # The layout: where each unit goes (column, row from the top) and what it is, in a few words.
 # A unit missing here still appears, in a last row, with its docstring: redraw after moving code.
 PLACES: dict[str, tuple[float, int, str]] = {
-    "cli": (2.3, 0, "the cogbaxter command: run, bench, tr"),
-    "scenarios": (3.5, 0, "what cogbaxter run knows; world scenario files"),
-    "world": (1.5, 1, "N₀: the simulated Baxter world, and the symbolic one"),
-    "nodes": (3.3, 1, "the Controller and Spatial nodes (being built)"),
-    "tr": (5.2, 1, "the TR language, the TR node, programs"),
+    "cli": (2.3, 0, "the cogbaxter command: run, list, bench, tr"),
+    "scenarios": (3.5, 0, "what the shipped runs build and run"),
+    "plots": (4.7, 0, "matplotlib charts (cogbaxter[plots])"),
+    "world": (0.9, 1, "N₀: the simulated Baxter world"),
+    "symbolic_world": (2.0, 1, "N₀ of the symbolic runs"),
+    "nodes": (3.3, 1, "the Controller and Spatial nodes"),
+    "tr": (5.2, 1, "the TR language, the TR node"),
     "examples": (6.4, 1, "the paper's parking example"),
-    "config": (0.4, 2, "TOML files, every error located"),
-    "vision": (1.5, 2, "camera, renderer, detector"),
-    "kinematics": (2.5, 2, "Baxter's chains, FK, IK"),
-    "spatial": (3.5, 2, "the Bullet scene"),
-    "hierarchy": (4.8, 2, "the formalism, Definitions 1-9"),
-    "plot": (6.4, 2, "PNG charts"),
+    "baxter": (0.9, 2, "what the robot knows: names, layout, records, scene"),
+    "config": (0.0, 3, "TOML files, every error located"),
+    "data": (6.4, 2, "scenario files, TR programs, the URDF"),
+    "vision": (1.9, 2, "camera, renderer, detector"),
+    "kinematics": (2.9, 2, "Baxter's chains, FK, IK"),
+    "spatial": (3.9, 2, "the Bullet scene"),
+    "hierarchy": (5.2, 2, "the formalism, Definitions 1-9"),
     "cpp/vision": (1.5, 3, "camera model, renderer, detector (OpenCV)"),
     "cpp/kinematics": (2.5, 3, "URDF, compiled FK, IK (KDL, urdfdom)"),
     "cpp/spatial": (3.5, 3, "Bullet scene, grippers, queries"),
@@ -314,7 +312,7 @@ def layout_boxes() -> tuple[dict[str, Box], dict[str, set[str]]]:
         else:
             col, row, text = float(unplaced.index(name)), LAST_ROW + 1, docstring_line(path)
         title = name if name.startswith("cpp/") else name + ("/" if path.is_dir() else ".py")
-        fill = NEXT if name == "nodes" else ("#fbe7d3" if name.startswith("cpp/") else BUILT)
+        fill = "#fbe7d3" if name.startswith("cpp/") else BUILT
         boxes[name] = Box(1.1 + col * 1.95, 7.0 - row * 1.75, 1.75, 1.05, title, text, fill)
     return boxes, edges
 
