@@ -2,7 +2,6 @@
 # kinematics module poses arm bodies from joint angles (arm_bodies.h).
 add_library(cogbaxter_spatial STATIC
   arm_bodies.cc
-  camera.cc
   gripper.cc
   pose.cc
   queries.cc

@@ -10,17 +10,19 @@
 #include <string>
 #include <vector>
 
+#include "common/box_kind.h"
+
 namespace cogbaxter::spatial {
 
-/// What a box is, for the renderer (values fixed by the box-scene contract).
-enum class BodyKind : std::int32_t { kBlock = 0, kTable = 1, kRobot = 2, kHand = 3 };
+/// What a box is, for the renderer: the box-scene contract's kinds (common/box_kind.h).
+using BodyKind = cogbaxter::BoxKind;
 
 /// An RGB colour.
 using Rgb = std::array<std::uint8_t, 3>;
 
 /// Unicode code points printed on a box's faces, in the order +x, -x, +y, -y, +z, -z of the
 /// box frame; 0 leaves a face blank.
-using Glyphs = std::array<std::int32_t, 6>;
+using Glyphs = std::array<std::int32_t, cogbaxter::kFacesPerBox>;
 
 /// A snapshot of every body as boxes. Immutable once made; rows follow the scene's body
 /// order (the order bodies were added).

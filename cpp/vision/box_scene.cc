@@ -40,11 +40,21 @@ void validate_scene(const BoxSceneView& scene) {
       }
     }
     const std::int32_t kind = scene.kind[i];
-    if (kind < 0 || kind >= kBoxKindCount) {
+    if (!is_box_kind(kind)) {
       throw std::invalid_argument("kind[" + row + "] = " + std::to_string(kind) +
                                   " is not a box kind (0 block, 1 table, 2 robot, 3 hand)");
     }
   }
+}
+
+void BoxSceneCopy::assign(const BoxSceneView& scene) {
+  const std::size_t n = scene.count;
+  pose_.assign(scene.pose, scene.pose + 16 * n);
+  size_.assign(scene.size, scene.size + 3 * n);
+  color_.assign(scene.color, scene.color + 3 * n);
+  glyphs_.assign(scene.glyphs, scene.glyphs + kFacesPerBox * n);
+  kind_.assign(scene.kind, scene.kind + n);
+  count_ = n;
 }
 
 }  // namespace cogbaxter::vision

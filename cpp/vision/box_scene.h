@@ -9,21 +9,17 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include "common/box_kind.h"
 
 namespace cogbaxter::vision {
 
-/// How a box is drawn.
-enum class BoxKind : std::int32_t {
-  kBlock = 0,  ///< a lettered block: each face its colour with a printed label
-  kTable = 1,  ///< a table: wood grain tinted by the box's colour
-  kRobot = 2,  ///< arm links and gripper parts: flat colour
-  kHand = 3,   ///< the human's hand (an occluder): flat colour
-};
-constexpr std::int32_t kBoxKindCount = 4;
-
-/// The six faces of a box, in the order of the `glyphs` array.
-enum class BoxFace : int { kPlusX = 0, kMinusX, kPlusY, kMinusY, kPlusZ, kMinusZ };
-constexpr int kFacesPerBox = 6;
+// The kinds and face numbering of the box-scene contract (common/box_kind.h).
+using cogbaxter::BoxFace;
+using cogbaxter::BoxKind;
+using cogbaxter::kBoxKindCount;
+using cogbaxter::kFacesPerBox;
 
 /// A face's frame in its box's frame: the outward normal, and the directions in which a glyph
 /// printed on it reads (right) and stands (up), with right x up = normal. Side faces stand
@@ -59,6 +55,25 @@ struct BoxSceneView {
   Eigen::Matrix4d X_WorldBox(std::size_t i) const {
     return Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(pose + 16 * i);
   }
+};
+
+/// An owning copy of a box scene, for a caller whose arrays may change while a frame is drawn
+/// (a Python caller's numpy arrays, once the GIL is released). Its buffers keep their
+/// capacity, so copying a scene no larger than any before allocates nothing.
+class BoxSceneCopy {
+ public:
+  /// Copies every row of `scene`.
+  void assign(const BoxSceneView& scene);
+  /// A view of the copy, valid until the next assign() or the copy's end.
+  BoxSceneView view() const {
+    return {pose_.data(), size_.data(), color_.data(), glyphs_.data(), kind_.data(), count_};
+  }
+
+ private:
+  std::vector<double> pose_, size_;
+  std::vector<std::uint8_t> color_;
+  std::vector<std::int32_t> glyphs_, kind_;
+  std::size_t count_ = 0;
 };
 
 /// Checks every row of a scene: rigid, finite poses; positive, finite sizes; known kinds.

@@ -56,13 +56,13 @@ void require(bool ok, const std::string& message) {
 
 CameraModel::CameraModel(int width, int height, double fx, double fy, double cx, double cy,
                          const Distortion& distortion)
-    : width_(width), height_(height), fx_(fx), fy_(fy), cx_(cx), cy_(cy),
-      distortion_(distortion) {
-  require(width > 0 && height > 0, "image size must be positive, got " + std::to_string(width) +
-                                       "x" + std::to_string(height));
-  require(std::isfinite(fx) && std::isfinite(fy) && fx > 0.0 && fy > 0.0,
-          "focal lengths must be positive and finite");
-  require(std::isfinite(cx) && std::isfinite(cy), "principal point must be finite");
+    : CameraModel(PinholeIntrinsics{fx, fy, cx, cy, width, height}, distortion) {}
+
+CameraModel::CameraModel(const PinholeIntrinsics& intrinsics, const Distortion& distortion)
+    : intrinsics_(intrinsics), distortion_(distortion) {
+  intrinsics.validate("CameraModel");
+  const int width = intrinsics.width, height = intrinsics.height;
+  const double fx = intrinsics.fx, fy = intrinsics.fy, cx = intrinsics.cx, cy = intrinsics.cy;
   for (double c : distortion.as_array()) {
     require(std::isfinite(c), "distortion coefficients must be finite");
   }
@@ -128,24 +128,30 @@ CameraModel CameraModel::baxter_hand(int width, int height) {
 
 CameraModel CameraModel::window(int x0, int y0, int width, int height) const {
   require(width > 0 && height > 0, "window must not be empty");
-  require(x0 >= 0 && y0 >= 0 && x0 + width <= width_ && y0 + height <= height_,
-          "window leaves the " + std::to_string(width_) + "x" + std::to_string(height_) +
+  // In 64 bits: x0 + width must not overflow on the way to being rejected.
+  require(x0 >= 0 && y0 >= 0 && static_cast<long long>(x0) + width <= this->width() &&
+              static_cast<long long>(y0) + height <= this->height(),
+          "window leaves the " + std::to_string(this->width()) + "x" +
+              std::to_string(this->height()) +
               " image");
-  return CameraModel(width, height, fx_, fy_, cx_ - x0, cy_ - y0, distortion_);
+  return CameraModel(width, height, fx(), fy(), cx() - x0, cy() - y0, distortion_);
 }
 
 CameraModel CameraModel::scaled(double factor) const {
   require(std::isfinite(factor) && factor > 0.0, "scale factor must be positive");
-  const int w = static_cast<int>(std::lround(width_ * factor));
-  const int h = static_cast<int>(std::lround(height_ * factor));
-  require(w > 0 && h > 0, "scaled image would be empty");
-  return CameraModel(w, h, fx_ * factor, fy_ * factor, (cx_ + 0.5) * factor - 0.5,
-                     (cy_ + 0.5) * factor - 0.5, distortion_);
+  const double wf = std::round(width() * factor), hf = std::round(height() * factor);
+  require(wf > 0.0 && hf > 0.0, "scaled image would be empty");
+  // Compared as doubles: a huge factor must be refused, not overflow the conversion to int.
+  require(wf <= kMaxImageSide && hf <= kMaxImageSide,
+          "scaled image would exceed " + std::to_string(kMaxImageSide) + " pixels a side");
+  const int w = static_cast<int>(wf), h = static_cast<int>(hf);
+  return CameraModel(w, h, fx() * factor, fy() * factor, (cx() + 0.5) * factor - 0.5,
+                     (cy() + 0.5) * factor - 0.5, distortion_);
 }
 
 Eigen::Matrix3d CameraModel::intrinsic_matrix() const {
   Eigen::Matrix3d K;
-  K << fx_, 0.0, cx_, 0.0, fy_, cy_, 0.0, 0.0, 1.0;
+  K << fx(), 0.0, cx(), 0.0, fy(), cy(), 0.0, 0.0, 1.0;
   return K;
 }
 
@@ -156,12 +162,12 @@ double CameraModel::radial_factor(double r2) const {
 
 Eigen::Vector2d CameraModel::distort(const Eigen::Vector2d& normalized) const {
   const Eigen::Vector2d d = distort_normalized(distortion_, normalized.x(), normalized.y(), nullptr);
-  return {fx_ * d.x() + cx_, fy_ * d.y() + cy_};
+  return {fx() * d.x() + cx(), fy() * d.y() + cy()};
 }
 
 Eigen::Vector2d CameraModel::undistort(const Eigen::Vector2d& pixel) const {
-  const double xd = (pixel.x() - cx_) / fx_;
-  const double yd = (pixel.y() - cy_) / fy_;
+  const double xd = (pixel.x() - cx()) / fx();
+  const double yd = (pixel.y() - cy()) / fy();
   if (distortion_.is_zero()) return {xd, yd};
   // Start from the radial inverse at first order, then Newton on the full map.
   double x = xd / radial_factor(xd * xd + yd * yd);
@@ -200,16 +206,16 @@ Eigen::Vector3d CameraModel::ray(const Eigen::Vector2d& pixel) const {
 }
 
 Eigen::Vector2d CameraModel::field_of_view() const {
-  const double mid_y = (height_ - 1) / 2.0, mid_x = (width_ - 1) / 2.0;
-  const Eigen::Vector2d left = undistort({-0.5, mid_y}), right = undistort({width_ - 0.5, mid_y});
-  const Eigen::Vector2d top = undistort({mid_x, -0.5}), bottom = undistort({mid_x, height_ - 0.5});
+  const double mid_y = (height() - 1) / 2.0, mid_x = (width() - 1) / 2.0;
+  const Eigen::Vector2d left = undistort({-0.5, mid_y}), right = undistort({width() - 0.5, mid_y});
+  const Eigen::Vector2d top = undistort({mid_x, -0.5}), bottom = undistort({mid_x, height() - 0.5});
   return {std::atan(right.x()) - std::atan(left.x()), std::atan(bottom.y()) - std::atan(top.y())};
 }
 
 std::string CameraModel::describe() const {
   std::ostringstream s;
-  s << "CameraModel(" << width_ << "x" << height_ << ", fx=" << fx_ << ", fy=" << fy_
-    << ", cx=" << cx_ << ", cy=" << cy_;
+  s << "CameraModel(" << width() << "x" << height() << ", fx=" << fx() << ", fy=" << fy()
+    << ", cx=" << cx() << ", cy=" << cy();
   if (!distortion_.is_zero()) {
     s << ", distortion=[" << distortion_.k1 << ", " << distortion_.k2 << ", " << distortion_.p1
       << ", " << distortion_.p2 << ", " << distortion_.k3 << "]";

@@ -13,6 +13,8 @@
 #include <array>
 #include <string>
 
+#include "common/pinhole.h"
+
 namespace cogbaxter::vision {
 
 /// Plumb-bob distortion coefficients in OpenCV's order. All zero means an ideal pinhole.
@@ -40,6 +42,10 @@ class CameraModel {
   ///         not finite, or the distortion is not invertible over the image.
   CameraModel(int width, int height, double fx, double fy, double cx, double cy,
               const Distortion& distortion = {});
+  /// The same from the project's pinhole intrinsics (common/pinhole.h).
+  /// @throws std::invalid_argument as above, or if the image exceeds kMaxImageSide a side or
+  ///         kMaxImagePixels in all.
+  explicit CameraModel(const PinholeIntrinsics& intrinsics, const Distortion& distortion = {});
 
   /// Baxter's hand camera in one of its six modes (1280x800, 960x600, 640x400, 480x300,
   /// 384x240, 320x200). Each mode is a centred window of the 1280x800 sensor at full pixel
@@ -59,12 +65,13 @@ class CameraModel {
   /// @throws std::invalid_argument if factor is not positive or the image would be empty.
   CameraModel scaled(double factor) const;
 
-  int width() const { return width_; }
-  int height() const { return height_; }
-  double fx() const { return fx_; }
-  double fy() const { return fy_; }
-  double cx() const { return cx_; }
-  double cy() const { return cy_; }
+  const PinholeIntrinsics& intrinsics() const { return intrinsics_; }
+  int width() const { return intrinsics_.width; }
+  int height() const { return intrinsics_.height; }
+  double fx() const { return intrinsics_.fx; }
+  double fy() const { return intrinsics_.fy; }
+  double cx() const { return intrinsics_.cx; }
+  double cy() const { return intrinsics_.cy; }
   const Distortion& distortion() const { return distortion_; }
   /// The 3x3 intrinsic matrix K.
   Eigen::Matrix3d intrinsic_matrix() const;
@@ -95,12 +102,7 @@ class CameraModel {
  private:
   double radial_factor(double r2) const;
 
-  int width_;
-  int height_;
-  double fx_;
-  double fy_;
-  double cx_;
-  double cy_;
+  PinholeIntrinsics intrinsics_;
   Distortion distortion_;
   double max_radius_ = 0.0;
 };

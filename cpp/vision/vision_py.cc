@@ -1,5 +1,15 @@
 // Bindings of cpp/vision as cogbaxter._core.vision. Arguments are adapted and checked here
-// (shapes, dtypes, contiguity: no hidden copies); the public wrapper is cogbaxter.vision.
+// (shapes, dtypes, contiguity: no hidden copies of images); the public wrapper is
+// cogbaxter.vision.
+//
+// Threads. Every long call releases the GIL, so Python threads can run them at once; what they
+// share is made safe here rather than left to the caller: a Detector or Renderer object holds a
+// mutex that serialises its calls (a DetectorModel and a CameraModel are immutable and need
+// none), and the renderer draws from its own copy of the scene arrays, taken under the GIL
+// after they were checked, so another thread changing the caller's arrays meanwhile cannot
+// make it read what was not checked. Images are read in place: a frame changed during detect()
+// gives detections of a mixed frame, never a memory error (every read is bounded by the
+// camera's size, not by pixel values).
 
 #include "vision/vision_py.h"
 
@@ -8,6 +18,8 @@
 #include <pybind11/stl.h>
 
 #include <iterator>
+#include <memory>
+#include <mutex>
 #include <string>
 
 #include "common/numpy.h"
@@ -19,11 +31,13 @@
 
 namespace py = pybind11;
 namespace np = cogbaxter::numpy;
+using cogbaxter::vision::BoxSceneCopy;
 using cogbaxter::vision::BoxSceneView;
 using cogbaxter::vision::CameraModel;
 using cogbaxter::vision::Detection;
-using cogbaxter::vision::Detector;
 using cogbaxter::vision::DetectorConfig;
+using cogbaxter::vision::DetectorModel;
+using cogbaxter::vision::DetectorWorkspace;
 using cogbaxter::vision::Distortion;
 using cogbaxter::vision::Renderer;
 using cogbaxter::vision::RenderOptions;
@@ -76,6 +90,10 @@ SceneArrays scene_arrays(py::handle pose, py::handle size, py::handle color, py:
                 {}};
   np::require_shape(s.kind, {np::kAny}, "kind");
   const py::ssize_t n = s.kind.shape(0);
+  if (static_cast<std::size_t>(n) > Renderer::kMaxBoxes) {
+    throw py::value_error("kind: at most " + std::to_string(Renderer::kMaxBoxes) +
+                          " boxes per scene, got " + std::to_string(n));
+  }
   np::require_shape(s.pose, {n, 4, 4}, "pose");
   np::require_shape(s.size, {n, 3}, "size");
   np::require_shape(s.color, {n, 3}, "color");
@@ -101,9 +119,37 @@ std::vector<std::int32_t> alphabet_from(const std::string& letters) {
   return out;
 }
 
-py::tuple detect(Detector& detector, py::handle image_obj, py::handle up_obj) {
+// Takes `mutex` for a call that will release the GIL. Waiting for it with the GIL held would
+// deadlock against a holder that needs the GIL back to return, so a busy mutex is waited for
+// with the GIL released.
+std::unique_lock<std::mutex> lock_for_call(std::mutex& mutex) {
+  std::unique_lock<std::mutex> lock(mutex, std::try_to_lock);
+  if (!lock.owns_lock()) {
+    py::gil_scoped_release release;
+    lock.lock();
+  }
+  return lock;
+}
+
+// A Python Detector: a shared, immutable model and this object's own workspace, whose calls
+// are serialised so that threads sharing the object cannot write one workspace at once.
+struct PyDetector {
+  std::shared_ptr<DetectorModel> model;
+  DetectorWorkspace workspace;
+  std::mutex mutex;
+};
+
+// A Python Renderer: the renderer's buffers and its copy of the scene, serialised likewise.
+struct PyRenderer {
+  PyRenderer(const CameraModel& camera, bool color) : renderer(camera, color) {}
+  Renderer renderer;
+  BoxSceneCopy scene;
+  std::mutex mutex;
+};
+
+std::vector<Detection> detect(PyDetector& self, py::handle image_obj, py::handle up_obj) {
   const auto image = np::as_array<std::uint8_t>(image_obj, "image");
-  const CameraModel& camera = detector.camera();
+  const CameraModel& camera = self.model->camera();
   const int channels = np::require_image(image, "image", camera.height(), camera.width(), {1, 3});
   Eigen::Vector3d up;
   const Eigen::Vector3d* up_Camera = nullptr;
@@ -112,39 +158,25 @@ py::tuple detect(Detector& detector, py::handle image_obj, py::handle up_obj) {
     up = Eigen::Vector3d(a.data()[0], a.data()[1], a.data()[2]);
     up_Camera = &up;
   }
-  std::vector<Detection> found;
-  {
-    py::gil_scoped_release release;
-    found = detector.detect(image.data(), channels, up_Camera);
-  }
-  const auto m = static_cast<py::ssize_t>(found.size());
-  Array<std::int32_t> code({m}), best({m});
-  Array<double> score({m}), corners({m, py::ssize_t{4}, py::ssize_t{2}});
-  Array<double> X({m, py::ssize_t{4}, py::ssize_t{4}}), p({m, py::ssize_t{3}});
-  Array<double> yaw({m}), view({m}), rms({m}), reprojection({m}), alternative({m});
-  Array<double> p_alt({m, py::ssize_t{3}});
-  for (py::ssize_t i = 0; i < m; ++i) {
-    const Detection& d = found[static_cast<std::size_t>(i)];
-    code.mutable_at(i) = d.code_point;
-    best.mutable_at(i) = d.best_code_point;
-    score.mutable_at(i) = d.score;
-    for (int k = 0; k < 4; ++k) {
-      corners.mutable_at(i, k, 0) = d.corners[k].x();
-      corners.mutable_at(i, k, 1) = d.corners[k].y();
-    }
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) X.mutable_at(i, r, c) = d.X_CameraFace(r, c);
-    }
-    for (int k = 0; k < 3; ++k) p.mutable_at(i, k) = d.p_CameraBlock[k];
-    yaw.mutable_at(i) = d.yaw;
-    view.mutable_at(i) = d.view_angle;
-    rms.mutable_at(i) = d.edge_rms;
-    reprojection.mutable_at(i) = d.reprojection_rms;
-    alternative.mutable_at(i) = d.alternative_rms;
-    for (int k = 0; k < 3; ++k) p_alt.mutable_at(i, k) = d.p_CameraBlock_alternative[k];
-  }
-  return py::make_tuple(code, best, score, corners, X, p, yaw, view, rms, reprojection, alternative,
-                        p_alt);
+  const auto lock = lock_for_call(self.mutex);
+  py::gil_scoped_release release;
+  return cogbaxter::vision::detect(*self.model, &self.workspace, image.data(), channels, up_Camera);
+}
+
+// A fixed-size copy of small Eigen data as a new numpy array (results are copies, never views
+// of a detection that Python could not keep alive).
+template <int Rows, int Cols>
+Array<double> matrix_array(const Eigen::Matrix<double, Rows, Cols>& m) {
+  Array<double> out = Cols == 1 ? Array<double>({py::ssize_t{Rows}})
+                                : Array<double>({py::ssize_t{Rows}, py::ssize_t{Cols}});
+  Eigen::Map<Eigen::Matrix<double, Rows, Cols, Cols == 1 ? Eigen::ColMajor : Eigen::RowMajor>>(
+      out.mutable_data()) = m;
+  return out;
+}
+
+py::object letter(std::int32_t code_point) {
+  if (code_point == 0) return py::none();
+  return py::str(code_point_string(code_point));
 }
 
 }  // namespace
@@ -181,6 +213,10 @@ void register_vision(py::module_& m) {
           "distortion", [](const CameraModel& c) { return c.distortion().as_array(); },
           "(k1, k2, p1, p2, k3).")
       .def_property_readonly("intrinsic_matrix", &CameraModel::intrinsic_matrix, "K, 3x3.")
+      .def_property_readonly(
+          "intrinsics", [](const CameraModel& c) { return c.intrinsics(); },
+          "The pinhole part (cogbaxter.spatial.CameraIntrinsics: fx, fy, cx, cy, width, "
+          "height), as the spatial module's visibility queries take it.")
       .def_property_readonly("max_radius", &CameraModel::max_radius,
                              "Largest normalised radius projection accepts (covers the image).")
       .def_property_readonly(
@@ -278,20 +314,26 @@ void register_vision(py::module_& m) {
       .def("validate", [](const RenderOptions& o) { cogbaxter::vision::validate_options(o); },
            "Raises ValueError naming the first out-of-range field.");
 
-  py::class_<Renderer>(m, "Renderer",
-                       "Software rasteriser of box scenes for one camera (not thread-safe).")
+  py::class_<PyRenderer>(m, "Renderer",
+                         "Software rasteriser of box scenes for one camera. Calls on one renderer "
+                         "are serialised (threads sharing one wait for each other); use one per "
+                         "thread to draw in parallel.")
       // The renderer copies the camera; nothing passed to it is referenced afterwards.
       .def(py::init<const CameraModel&, bool>(), py::arg("camera"), py::arg("color") = false)
       // reference_internal (pybind11's default for properties): the returned camera keeps
       // its renderer alive.
-      .def_property_readonly("camera", &Renderer::camera)
-      .def_property_readonly("color", &Renderer::color)
-      .def_property_readonly("channels", &Renderer::channels)
+      .def_property_readonly("camera", [](const PyRenderer& r) -> const CameraModel& {
+        return r.renderer.camera();
+      })
+      .def_property_readonly("color", [](const PyRenderer& r) { return r.renderer.color(); })
+      .def_property_readonly("channels", [](const PyRenderer& r) { return r.renderer.channels(); })
       .def(
           "render",
-          [](Renderer& r, py::handle X_WorldCamera, py::handle pose, py::handle size,
+          [](PyRenderer& self, py::handle X_WorldCamera, py::handle pose, py::handle size,
              py::handle color, py::handle glyphs, py::handle kind, const RenderOptions& options,
              py::object out) {
+            const auto lock = lock_for_call(self.mutex);
+            const Renderer& r = self.renderer;
             const auto X = np::checked_array<double>(X_WorldCamera, "X_WorldCamera", {4, 4});
             const SceneArrays scene = scene_arrays(pose, size, color, glyphs, kind);
             const CameraModel& camera = r.camera();
@@ -307,27 +349,35 @@ void register_vision(py::module_& m) {
             }
             const Eigen::Matrix4d X_WC =
                 Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(X.data());
+            // Copies, under the GIL, of everything the frame reads: with the GIL released
+            // another thread may change the caller's arrays and options, and the renderer
+            // must draw what it checks (about 200 bytes a box: nothing beside a frame).
+            self.scene.assign(scene.view);
+            const RenderOptions frame_options = options;
             std::uint8_t* pixels = image.mutable_data();
             {
               py::gil_scoped_release release;
-              r.render(X_WC, scene.view, options, pixels);
+              self.renderer.render(X_WC, self.scene.view(), frame_options, pixels);
             }
             return image;
           },
           py::arg("X_WorldCamera"), py::arg("pose"), py::arg("size"), py::arg("color"),
           py::arg("glyphs"), py::arg("kind"), py::arg("options"), py::arg("out") = py::none(),
-          "Renders the box scene (its five arrays, used in place) seen from X_WorldCamera; "
-          "returns `out` (filled) or a new (h, w) / (h, w, 3) uint8 array.")
+          "Renders the box scene (its five arrays, checked, then copied for the frame) seen from "
+          "X_WorldCamera; returns `out` (filled) or a new (h, w) / (h, w, 3) uint8 array.")
       .def(
           "face_ids",
-          [](const Renderer& r) {
-            Array<std::int32_t> ids({r.camera().height(), r.camera().width()});
-            r.face_ids(ids.mutable_data());
+          [](PyRenderer& self) {
+            const auto lock = lock_for_call(self.mutex);
+            const CameraModel& camera = self.renderer.camera();
+            Array<std::int32_t> ids({camera.height(), camera.width()});
+            self.renderer.face_ids(ids.mutable_data());
             return ids;
           },
           "Per pixel of the last frame: box * 6 + face, or -1 for background.");
 
-  py::class_<DetectorConfig>(m, "DetectorConfig", "Settings of a block detector.")
+  py::class_<DetectorConfig>(m, "DetectorConfig",
+                             "Settings of a block detector; a new one holds the defaults.")
       .def(py::init<>())
       .def_property(
           "alphabet",
@@ -344,20 +394,111 @@ void register_vision(py::module_& m) {
       .def_readwrite("max_view_angle", &DetectorConfig::max_view_angle)
       .def_readwrite("min_contrast", &DetectorConfig::min_contrast);
 
-  py::class_<Detector>(m, "Detector", "Block detector for one camera (not thread-safe).")
-      // The detector copies camera and config; a frame is referenced only during detect().
-      .def(py::init<const CameraModel&, const DetectorConfig&>(), py::arg("camera"),
-           py::arg("config"))
-      // reference_internal: the returned camera keeps its detector alive.
-      .def_property_readonly("camera", &Detector::camera)
-      .def_property_readonly("decimation", &Detector::decimation)
+  py::class_<DetectorModel, std::shared_ptr<DetectorModel>>(
+      m, "DetectorModel",
+      "The immutable half of a detector: camera, settings and glyph templates. Safe to share "
+      "between threads; each thread detects with its own Detector over it.")
+      // The model copies camera and config.
+      .def(py::init([](const CameraModel& camera, const DetectorConfig& config) {
+             return std::make_shared<DetectorModel>(camera, config);
+           }),
+           py::arg("camera"), py::arg("config"),
+           "Raises ValueError for an invalid alphabet or setting (the message says which).")
+      // reference_internal: the returned camera keeps its model alive.
+      .def_property_readonly("camera", &DetectorModel::camera)
+      .def_property_readonly("config", [](const DetectorModel& d) { return d.config(); },
+                             "A copy of the settings.")
+      .def_property_readonly("decimation", &DetectorModel::decimation);
+
+  py::class_<Detection>(m, "Detection",
+                        "One detected block face (read-only; array fields are new copies).")
+      .def_property_readonly("letter", [](const Detection& d) { return letter(d.code_point); },
+                             "The identified glyph, or None when the symbol is not in the "
+                             "alphabet.")
+      .def_property_readonly("best_letter",
+                             [](const Detection& d) { return letter(d.best_code_point); },
+                             "The alphabet glyph closest to the symbol (also when unknown).")
+      .def_property_readonly("unknown", [](const Detection& d) { return d.code_point == 0; },
+                             "True when the symbol is not in the detector's alphabet.")
+      .def_readonly("code_point", &Detection::code_point, "letter's code point, 0 if unknown.")
+      .def_readonly("best_code_point", &Detection::best_code_point)
+      .def_readonly("score", &Detection::score,
+                    "Similarity to best_letter, -1..1 (normalised cross-correlation).")
+      .def_property_readonly(
+          "corners",
+          [](const Detection& d) {
+            Array<double> out({py::ssize_t{4}, py::ssize_t{2}});
+            for (int k = 0; k < 4; ++k) {
+              out.mutable_at(k, 0) = d.corners[k].x();
+              out.mutable_at(k, 1) = d.corners[k].y();
+            }
+            return out;
+          },
+          "(4, 2) pixel corners of the ring as seen: the upright glyph's top-left, top-right, "
+          "bottom-right, bottom-left, clockwise.")
+      .def_property_readonly(
+          "X_CameraFace", [](const Detection& d) { return matrix_array(d.X_CameraFace); },
+          "(4, 4) pose of the face: origin at its centre, x along the glyph's reading "
+          "direction, y along its up direction, z out of the face.")
+      .def_property_readonly(
+          "p_CameraBlock", [](const Detection& d) { return matrix_array(d.p_CameraBlock); },
+          "(3,) the block's centre in the camera frame, metres.")
+      .def_readonly("yaw", &Detection::yaw,
+                    "Block yaw about the optical axis modulo 90 degrees, radians in "
+                    "[-pi/4, pi/4).")
+      .def_readonly("view_angle", &Detection::view_angle,
+                    "Angle between the face normal and the line of sight, radians.")
+      .def_readonly("edge_rms", &Detection::edge_rms,
+                    "RMS distance of the ring's edge points from straight lines, pixels.")
+      .def_readonly("reprojection_rms", &Detection::reprojection_rms,
+                    "RMS reprojection error of the ring's corners under the pose, pixels.")
+      .def_readonly("alternative_rms", &Detection::alternative_rms,
+                    "The same under the other branch of the planar ambiguity; near "
+                    "reprojection_rms, the tilt and so the block centre are uncertain.")
+      .def_property_readonly(
+          "p_CameraBlock_alternative",
+          [](const Detection& d) { return matrix_array(d.p_CameraBlock_alternative); },
+          "(3,) the block centre under the other branch.")
+      .def("__repr__", [](const Detection& d) {
+        const std::string name = d.code_point == 0 ? "None" : "'" + code_point_string(d.code_point) + "'";
+        return "Detection(letter=" + name + ", score=" + std::to_string(d.score) +
+               ", p_CameraBlock=[" + std::to_string(d.p_CameraBlock.x()) + ", " +
+               std::to_string(d.p_CameraBlock.y()) + ", " + std::to_string(d.p_CameraBlock.z()) +
+               "])";
+      });
+
+  py::class_<PyDetector>(m, "Detector",
+                         "Block detector: a shared DetectorModel and its own workspace. Calls on "
+                         "one detector are serialised (threads sharing one wait for each other); "
+                         "use one per thread, over one model, to detect in parallel.")
+      .def(py::init([](std::shared_ptr<DetectorModel> model) {
+             if (model == nullptr) throw py::type_error("Detector: model must not be None");
+             auto d = std::make_unique<PyDetector>();
+             d->model = std::move(model);
+             return d;
+           }),
+           py::arg("model"))
+      // The detector copies camera and config into a model of its own.
+      .def(py::init([](const CameraModel& camera, const DetectorConfig& config) {
+             auto d = std::make_unique<PyDetector>();
+             d->model = std::make_shared<DetectorModel>(camera, config);
+             return d;
+           }),
+           py::arg("camera"), py::arg("config"))
+      .def_property_readonly("model", [](const PyDetector& d) { return d.model; })
+      // reference_internal: the returned camera keeps its detector (and so its model) alive.
+      .def_property_readonly("camera", [](const PyDetector& d) -> const CameraModel& {
+        return d.model->camera();
+      })
+      .def_property_readonly("decimation", [](const PyDetector& d) { return d.model->decimation(); })
       .def(
           "statistics",
-          [](const Detector& d) {
+          [](PyDetector& d) {
             static const char* const kNames[] = {"contrast", "edges",  "straightness", "occluded",
                                                  "oblique",  "merged", "ambiguous",    "glyph"};
             static_assert(std::size(kNames) == cogbaxter::vision::kRejectionCount);
-            const cogbaxter::vision::DetectorStatistics& s = d.statistics();
+            const auto lock = lock_for_call(d.mutex);
+            const cogbaxter::vision::DetectorStatistics& s = d.workspace.statistics;
             py::dict counts;
             counts["contrast_tiles"] = s.contrast_tiles;
             counts["candidates"] = s.candidates;
@@ -371,9 +512,7 @@ void register_vision(py::module_& m) {
           "Counts of the last frame's candidates by fate, and each rejected candidate as "
           "(reason, x, y) with (x, y) its centre in pixels.")
       .def("detect", &detect, py::arg("image"), py::arg("up_Camera") = py::none(),
-           "Detects blocks; returns arrays (code_point, best_code_point, score, corners (m,4,2), "
-           "X_CameraFace (m,4,4), p_CameraBlock (m,3), yaw, view_angle, edge_rms, reprojection_rms, "
-           "alternative_rms, p_CameraBlock_alternative (m,3)).");
+           "Detects blocks; returns a list of Detection, most frontal face first.");
 
   m.def(
       "glyph_supported",

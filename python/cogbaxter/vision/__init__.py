@@ -8,11 +8,16 @@ documented Python faces:
 - :class:`BoxScene`, the box-scene arrays every renderer call takes (zero-copy), and
   :class:`SceneBuilder` to assemble one;
 - :class:`Renderer` and :class:`Lighting`, which draw a scene from any camera pose;
-- :class:`Detector`, which finds lettered blocks in a frame, and its :class:`Detection`.
+- :class:`Detector`, which finds lettered blocks in a frame, and its :class:`Detection`;
+  :class:`DetectorModel`, its immutable half, to share between threads.
+
+Threads: camera and detector models are immutable and shared freely; calls on one
+:class:`Detector` or :class:`Renderer` are serialised by a lock, so give each thread its own to
+run in parallel.
 """
 
 from cogbaxter.vision.camera import CameraModel, look_at
-from cogbaxter.vision.detect import Detection, Detector
+from cogbaxter.vision.detect import Detection, Detector, DetectorModel
 from cogbaxter.vision.render import Lighting, Renderer
 from cogbaxter.vision.scene import BoxKind, BoxScene, Face, SceneBuilder, pose_xyz_yaw
 
@@ -22,6 +27,7 @@ __all__ = [
     "CameraModel",
     "Detection",
     "Detector",
+    "DetectorModel",
     "Face",
     "Lighting",
     "Renderer",

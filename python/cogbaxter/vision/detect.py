@@ -5,6 +5,12 @@ dark square ring on light paper around a glyph. It identifies the glyph against 
 whatever its rotation, measures the ring to sub-pixel accuracy and turns it into the block's
 pose in the camera frame, using the known block size.
 
+A detector is two halves, as in Pinocchio: a :class:`DetectorModel` (camera, settings, glyph
+templates; immutable, shared freely between threads) and the per-frame buffers each
+:class:`Detector` owns. Calls on one :class:`Detector` are serialised, so sharing one between
+threads is safe but runs them one at a time; for parallel detection give each thread its own
+detector over one model (:meth:`DetectorModel.detector`).
+
 Yaw: a cube looks the same after a quarter turn about a face normal, so a detection's yaw is
 defined modulo 90 degrees: the angle about the camera's optical axis from the camera's x axis
 to the seen face's edge that is most parallel to the image plane, wrapped to [-45, 45)
@@ -14,61 +20,28 @@ relative to the camera. The full orientation of the face is in ``X_CameraFace``.
 
 from __future__ import annotations
 
-import math
-from typing import NamedTuple
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cogbaxter._core import vision as _vision
 from cogbaxter.vision.camera import CameraModel
 
+#: One block seen by the detector: the compiled record, with read-only fields ``letter``
+#: (None when unknown), ``best_letter``, ``unknown``, ``code_point``, ``best_code_point``,
+#: ``score``, ``corners`` (4, 2), ``X_CameraFace`` (4, 4), ``p_CameraBlock`` (3,), ``yaw``,
+#: ``view_angle``, ``edge_rms``, ``reprojection_rms``, ``alternative_rms`` and
+#: ``p_CameraBlock_alternative`` (3,); array fields are new copies on each access.
+Detection = _vision.Detection
 
-class Detection(NamedTuple):
-    """One block seen by the detector (an immutable record; cheap to build per frame).
-
-    Attributes:
-        letter: the identified glyph, or None when the symbol is not in the alphabet.
-        best_letter: the alphabet glyph closest to the symbol (also when unknown).
-        score: similarity to ``best_letter``, -1..1 (normalised cross-correlation).
-        corners: (4, 2) pixel corners of the label's ring as seen (distorted image): the
-            upright glyph's top-left, top-right, bottom-right, bottom-left, clockwise.
-        X_CameraFace: (4, 4) pose of the face: origin at its centre, x along the glyph's
-            reading direction, y along its up direction, z out of the face.
-        p_CameraBlock: (3,) the block's centre in the camera frame, metres.
-        yaw: block yaw about the optical axis modulo 90 degrees, radians in [-pi/4, pi/4).
-        view_angle: angle between the face normal and the line of sight, radians.
-        edge_rms: RMS distance of the ring's edge points from straight lines, pixels.
-        reprojection_rms: RMS reprojection error of the ring's corners under the pose, pixels.
-        alternative_rms: the same under the other branch of the planar ambiguity (the face
-            tilted the other way about the line of sight); near reprojection_rms, the tilt,
-            and so the block centre, is uncertain.
-        p_CameraBlock_alternative: (3,) the block centre under that other branch.
-    """
-
-    letter: str | None
-    best_letter: str
-    score: float
-    corners: NDArray[np.float64]
-    X_CameraFace: NDArray[np.float64]
-    p_CameraBlock: NDArray[np.float64]
-    yaw: float
-    view_angle: float
-    edge_rms: float
-    reprojection_rms: float
-    alternative_rms: float
-    p_CameraBlock_alternative: NDArray[np.float64]
-
-    @property
-    def unknown(self) -> bool:
-        """True when the symbol is not in the detector's alphabet."""
-        return self.letter is None
+# The compiled defaults: the signatures below read them, so they cannot drift from C++.
+_DEFAULTS = _vision.DetectorConfig()
 
 
-class Detector:
-    """Detects lettered blocks in frames of one camera.
+class DetectorModel:
+    """The immutable half of a detector: the camera, the settings and the glyph templates.
 
-    Not thread-safe (the instance keeps its working buffers between frames).
+    Safe to share between threads. Building one takes a few milliseconds (the templates of
+    every printable capital letter and digit); detectors over it are cheap.
 
     Args:
         camera: the camera that took the frames (size, intrinsics, distortion).
@@ -90,14 +63,14 @@ class Detector:
     def __init__(
         self,
         camera: CameraModel,
-        alphabet: str = "ABCLTO",
+        alphabet: str = _DEFAULTS.alphabet,
         *,
-        block_size: float = 0.05,
-        max_distance: float = 0.8,
-        min_score: float = 0.75,
-        max_view_angle: float = math.radians(60.0),
-        min_contrast: float = 16.0,
-        decimation: int = 0,
+        block_size: float = _DEFAULTS.block_size,
+        max_distance: float = _DEFAULTS.max_distance,
+        min_score: float = _DEFAULTS.min_score,
+        max_view_angle: float = _DEFAULTS.max_view_angle,
+        min_contrast: float = _DEFAULTS.min_contrast,
+        decimation: int = _DEFAULTS.decimation,
     ) -> None:
         config = _vision.DetectorConfig()
         config.alphabet = alphabet
@@ -107,19 +80,109 @@ class Detector:
         config.max_view_angle = max_view_angle
         config.min_contrast = min_contrast
         config.decimation = decimation
-        self._core = _vision.Detector(camera, config)
-        self.alphabet = alphabet
-        self.block_size = block_size
+        self._core = _vision.DetectorModel(camera, config)
+        self._config = self._core.config
 
     @property
     def camera(self) -> CameraModel:
-        """The camera whose frames this detector reads."""
+        """The camera whose frames this model reads."""
         return self._core.camera
+
+    @property
+    def alphabet(self) -> str:
+        """The glyphs identified."""
+        return str(self._config.alphabet)
+
+    @property
+    def block_size(self) -> float:
+        """Edge of the cubic blocks, metres."""
+        return float(self._config.block_size)
+
+    @property
+    def config(self) -> _vision.DetectorConfig:
+        """A copy of every setting (``alphabet``, ``block_size``, ``max_distance``, ...)."""
+        return self._core.config
 
     @property
     def decimation(self) -> int:
         """The decimation of the candidate search in use."""
         return int(self._core.decimation)
+
+    def detector(self) -> Detector:
+        """A new detector over this model, with buffers of its own (one per thread)."""
+        return Detector._over(self)
+
+
+class Detector:
+    """Detects lettered blocks in frames of one camera.
+
+    Takes the arguments of :class:`DetectorModel` and builds its own model; to share one
+    model between threads, build it once and call :meth:`DetectorModel.detector` per thread.
+    Calls on one detector are serialised (a lock in the compiled core), so a detector shared
+    between threads is safe, not parallel.
+
+    Raises:
+        ValueError: for an invalid alphabet or setting (the message says which).
+    """
+
+    def __init__(
+        self,
+        camera: CameraModel,
+        alphabet: str = _DEFAULTS.alphabet,
+        *,
+        block_size: float = _DEFAULTS.block_size,
+        max_distance: float = _DEFAULTS.max_distance,
+        min_score: float = _DEFAULTS.min_score,
+        max_view_angle: float = _DEFAULTS.max_view_angle,
+        min_contrast: float = _DEFAULTS.min_contrast,
+        decimation: int = _DEFAULTS.decimation,
+    ) -> None:
+        model = DetectorModel(
+            camera,
+            alphabet,
+            block_size=block_size,
+            max_distance=max_distance,
+            min_score=min_score,
+            max_view_angle=max_view_angle,
+            min_contrast=min_contrast,
+            decimation=decimation,
+        )
+        self._attach(model)
+
+    @classmethod
+    def _over(cls, model: DetectorModel) -> Detector:
+        detector = cls.__new__(cls)
+        detector._attach(model)
+        return detector
+
+    def _attach(self, model: DetectorModel) -> None:
+        self._model = model
+        self._core = _vision.Detector(model._core)
+
+    @property
+    def model(self) -> DetectorModel:
+        """The (shareable) model this detector reads."""
+        return self._model
+
+    @property
+    def camera(self) -> CameraModel:
+        """The camera whose frames this detector reads."""
+        return self._model.camera
+
+    @property
+    def alphabet(self) -> str:
+        """The glyphs identified."""
+        return self._model.alphabet
+
+    @property
+    def block_size(self) -> float:
+        """Edge of the cubic blocks, metres."""
+        return self._model.block_size
+
+    @property
+    def decimation(self) -> int:
+        """The decimation of the candidate search in use."""
+        return self._model.decimation
 
     def statistics(self) -> tuple[dict[str, int], list[tuple[str, float, float]]]:
         """What happened to the last frame's candidates.
@@ -138,6 +201,9 @@ class Detector:
     ) -> list[Detection]:
         """Every block whose label is wholly visible in ``image``.
 
+        The image is read in place (not copied) with the GIL released; another thread writing
+        to it meanwhile gives detections of a mixed frame, never a crash.
+
         Args:
             image: (h, w) grey or (h, w, 3) RGB uint8, C-contiguous, the camera's size.
             up_Camera: the world's up direction in the camera frame, if known (from the
@@ -148,30 +214,9 @@ class Detector:
             One detection per block, most frontal face first; empty if none is seen.
 
         Raises:
-            TypeError: if ``image`` is not uint8.
+            TypeError: if ``image`` is not a uint8 array (or not an array at all).
             ValueError: if it is not C-contiguous, its shape does not match the camera, or
                 up_Camera is not a finite, non-zero 3-vector.
         """
-        code, best, score, corners, X, p, yaw, view, rms, rep, alt, p_alt = self._core.detect(
-            image, up_Camera
-        )
-        letters = [chr(c) if c else None for c in code.tolist()]
-        best_letters = [chr(c) for c in best.tolist()]
-        return [
-            Detection(*fields)
-            for fields in zip(
-                letters,
-                best_letters,
-                score.tolist(),
-                corners,
-                X,
-                p,
-                yaw.tolist(),
-                view.tolist(),
-                rms.tolist(),
-                rep.tolist(),
-                alt.tolist(),
-                p_alt,
-                strict=True,
-            )
-        ]
+        detections: list[Detection] = self._core.detect(image, up_Camera)
+        return detections

@@ -18,6 +18,9 @@ from cogbaxter._core import vision as _vision
 from cogbaxter.vision.camera import CameraModel
 from cogbaxter.vision.scene import BoxScene
 
+# The compiled defaults: Lighting's fields read them, so they cannot drift from C++.
+_DEFAULTS = _vision.RenderOptions()
+
 
 @dataclass(frozen=True)
 class Lighting:
@@ -33,13 +36,13 @@ class Lighting:
         background: RGB seen where no box is (the distant floor).
     """
 
-    brightness: float = 1.0
-    ambient: float = 0.35
-    light_direction: tuple[float, float, float] = (0.25, 0.15, -1.0)
-    noise_sigma: float = 0.0
-    blur_sigma: float = 0.0
-    seed: int = 0
-    background: tuple[int, int, int] = (58, 60, 64)
+    brightness: float = _DEFAULTS.brightness
+    ambient: float = _DEFAULTS.ambient
+    light_direction: tuple[float, float, float] = tuple(_DEFAULTS.light_direction_World)
+    noise_sigma: float = _DEFAULTS.noise_sigma
+    blur_sigma: float = _DEFAULTS.blur_sigma
+    seed: int = _DEFAULTS.seed
+    background: tuple[int, int, int] = tuple(_DEFAULTS.background)
 
     def options(self) -> _vision.RenderOptions:
         """These settings as the compiled core's options, checked.
@@ -64,7 +67,9 @@ class Lighting:
 class Renderer:
     """Renders box scenes for one camera, into new or caller-supplied arrays.
 
-    Not thread-safe (the instance owns its depth buffer): use one renderer per thread.
+    Calls on one renderer are serialised (a lock in the compiled core: the instance owns its
+    depth buffer), so sharing one between threads is safe but not parallel; give each thread
+    its own renderer to draw in parallel.
 
     Args:
         camera: the camera whose frames are drawn (size, intrinsics, distortion).
@@ -104,7 +109,8 @@ class Renderer:
 
         Args:
             X_WorldCamera: 4x4 pose of the camera's optical frame in the world.
-            scene: the boxes (used in place, not copied).
+            scene: the boxes: checked, then copied for the frame (about 200 bytes a box), so
+                another thread changing the arrays meanwhile cannot affect it.
             lighting: lighting and sensor settings (defaults: nominal light, no noise).
             seed: overrides ``lighting.seed`` (e.g. a frame counter), without a new Lighting.
             out: a C-contiguous uint8 array of :attr:`shape` to draw into (reused buffers).

@@ -2,7 +2,9 @@
 
 A scene is five C-contiguous arrays with one row per box (the contract in the project's
 architecture notes). :class:`BoxScene` holds them without copying: a snapshot's arrays can be
-wrapped every frame for the cost of a Python object. The renderer validates them in place.
+wrapped every frame for the cost of a Python object. The renderer checks them and draws from a
+copy it takes of them (a few hundred bytes a box), so that a thread changing them meanwhile
+cannot make it read unchecked values.
 """
 
 from __future__ import annotations

@@ -126,5 +126,16 @@ TEST(Camera, BadArgumentsThrow) {
   EXPECT_THROW(c.scaled(0.0), std::invalid_argument);
 }
 
+TEST(Camera, SizesBeyondWhatFitsInMemoryAndOverflowingWindowsThrow) {
+  EXPECT_THROW(CameraModel(100000, 10, 50, 50, 1, 1), std::invalid_argument);
+  EXPECT_THROW(CameraModel(8192, 8192, 50, 50, 1, 1), std::invalid_argument);
+  EXPECT_NO_THROW(CameraModel(8192, 4096, 50, 50, 1, 1));
+  const CameraModel camera = CameraModel::baxter_hand(640, 400);
+  EXPECT_THROW(camera.window(2147483647, 0, 1, 1), std::invalid_argument);
+  EXPECT_THROW(camera.scaled(1e12), std::invalid_argument);
+  EXPECT_EQ(camera.intrinsics().width, 640);
+  EXPECT_EQ(CameraModel(camera.intrinsics(), camera.distortion()).describe(), camera.describe());
+}
+
 }  // namespace
 }  // namespace cogbaxter::vision

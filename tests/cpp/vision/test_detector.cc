@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <thread>
 #include <vector>
 
 #include "scene_fixture.h"
@@ -59,6 +60,44 @@ TEST(Detector, PoseOfAKnownBlock) {
   // about world z (up), i.e. about the camera's -z: its edges appear at -0.3 rad mod 90 deg.
   EXPECT_NEAR(d.yaw, -0.3, 0.01);
   EXPECT_LT(d.view_angle, 0.2);
+}
+
+TEST(DetectorModel, DefaultViewLimitIsSixtyDegrees) {
+  EXPECT_DOUBLE_EQ(DetectorConfig{}.max_view_angle, M_PI / 3);
+}
+
+TEST(DetectorModel, ThreadsSharingOneModelEachGetTheOneThreadAnswer) {
+  OwnedScene scene;
+  scene.add(OwnedScene::at({0.0, 0.0, -0.03}), {0.6, 0.6, 0.01}, {180, 140, 100}, BoxKind::kTable);
+  scene.add_block('A', {0.04, -0.03, 0.0}, 0.3);
+  scene.add_block('C', {-0.05, 0.04, 0.0}, -0.6);
+  scene.add_block('T', {0.0, 0.07, 0.0}, 1.1);
+  Frame frame;
+  frame.render(scene);
+  const auto model = std::make_shared<const DetectorModel>(frame.camera);
+  DetectorWorkspace alone;
+  const std::vector<Detection> expected = detect(*model, &alone, frame.image.data(), 1);
+  ASSERT_EQ(expected.size(), 3u);
+  std::vector<int> mismatches(4, 0);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      Detector detector(model);  // a workspace of its own over the shared model
+      for (int i = 0; i < 40; ++i) {
+        const std::vector<Detection> found = detector.detect(frame.image.data(), 1);
+        bool same = found.size() == expected.size();
+        for (std::size_t k = 0; same && k < found.size(); ++k) {
+          same = found[k].code_point == expected[k].code_point &&
+                 found[k].p_CameraBlock == expected[k].p_CameraBlock &&
+                 found[k].corners == expected[k].corners;
+        }
+        mismatches[t] += !same;
+      }
+    });
+  }
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(mismatches, std::vector<int>(4, 0));
+  EXPECT_THROW(Detector(std::shared_ptr<const DetectorModel>()), std::invalid_argument);
 }
 
 TEST(Detector, CornersStartAtTheGlyphsTopLeftAndRunClockwise) {

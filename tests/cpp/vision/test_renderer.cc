@@ -235,5 +235,24 @@ TEST(Renderer, BadArgumentsThrow) {
   EXPECT_THROW(renderer.render(kDown, unknown_kind.view(), {}, image.data()), std::invalid_argument);
 }
 
+TEST(BoxSceneCopy, DrawsAsTheOriginalAndIgnoresLaterChangesToIt) {
+  const CameraModel camera(64, 40, 50, 50, 31.5, 19.5);
+  Renderer renderer(camera);
+  OwnedScene scene;
+  scene.add_block('A', {0.0, 0.0, 0.0}, 0.2);
+  scene.add(OwnedScene::at({0.02, 0.0, -0.03}), {0.2, 0.2, 0.01}, {90, 80, 70}, BoxKind::kTable);
+  std::vector<std::uint8_t> original(64 * 40), copied(64 * 40), changed(64 * 40);
+  renderer.render(kDown, scene.view(), {}, original.data());
+  BoxSceneCopy copy;
+  copy.assign(scene.view());
+  for (std::int32_t& g : scene.glyphs) g = 0x7FFFFFFF;  // undrawable now, in the original only
+  scene.kind[0] = 99;
+  renderer.render(kDown, copy.view(), {}, copied.data());
+  EXPECT_EQ(copied, original);
+  EXPECT_THROW(renderer.render(kDown, scene.view(), {}, changed.data()), std::invalid_argument);
+  copy.assign(OwnedScene{}.view());
+  EXPECT_EQ(copy.view().count, 0u);
+}
+
 }  // namespace
 }  // namespace cogbaxter::vision
