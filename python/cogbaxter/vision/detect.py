@@ -116,38 +116,22 @@ class DetectorModel:
 class Detector:
     """Detects lettered blocks in frames of one camera.
 
-    Takes the arguments of :class:`DetectorModel` and builds its own model; to share one
-    model between threads, build it once and call :meth:`DetectorModel.detector` per thread.
+    Takes the arguments of :class:`DetectorModel` (the camera, the alphabet, and the settings
+    by keyword: ``block_size``, ``max_distance``, ``min_score``, ``max_view_angle``,
+    ``min_contrast``, ``decimation``) and builds its own model; to share one model between
+    threads, build it once and call :meth:`DetectorModel.detector` per thread.
     Calls on one detector are serialised (a lock in the compiled core), so a detector shared
     between threads is safe, not parallel.
 
     Raises:
         ValueError: for an invalid alphabet or setting (the message says which).
+        TypeError: for a setting :class:`DetectorModel` does not take.
     """
 
     def __init__(
-        self,
-        camera: CameraModel,
-        alphabet: str = _DEFAULTS.alphabet,
-        *,
-        block_size: float = _DEFAULTS.block_size,
-        max_distance: float = _DEFAULTS.max_distance,
-        min_score: float = _DEFAULTS.min_score,
-        max_view_angle: float = _DEFAULTS.max_view_angle,
-        min_contrast: float = _DEFAULTS.min_contrast,
-        decimation: int = _DEFAULTS.decimation,
+        self, camera: CameraModel, alphabet: str = _DEFAULTS.alphabet, **settings: float
     ) -> None:
-        model = DetectorModel(
-            camera,
-            alphabet,
-            block_size=block_size,
-            max_distance=max_distance,
-            min_score=min_score,
-            max_view_angle=max_view_angle,
-            min_contrast=min_contrast,
-            decimation=decimation,
-        )
-        self._attach(model)
+        self._attach(DetectorModel(camera, alphabet, **settings))  # type: ignore[arg-type]
 
     @classmethod
     def _over(cls, model: DetectorModel) -> Detector:

@@ -20,10 +20,11 @@ from cogbaxter import spatial, vision
 
 def test_python_defaults_are_the_compiled_ones(camera: vision.CameraModel) -> None:
     compiled = _vision.DetectorConfig()
-    for cls in (vision.Detector, vision.DetectorModel):
-        parameters = inspect.signature(cls.__init__).parameters
-        for name in ("alphabet", "block_size", "max_distance", "min_score", "max_view_angle"):
-            assert parameters[name].default == getattr(compiled, name), (cls, name)
+    parameters = inspect.signature(vision.DetectorModel.__init__).parameters
+    built = vision.Detector(camera).model.config
+    for name in ("alphabet", "block_size", "max_distance", "min_score", "max_view_angle"):
+        assert parameters[name].default == getattr(compiled, name), name
+        assert getattr(built, name) == getattr(compiled, name), name
     # Sixty degrees exactly, the documented limit (C++ once said 1.05).
     assert compiled.max_view_angle == math.radians(60.0)
     options = _vision.RenderOptions()

@@ -123,24 +123,27 @@ def test_one_renderer_shared_by_threads_draws_every_frame_right(
 def test_scene_arrays_changed_by_another_thread_during_a_render_are_never_half_read(
     camera: vision.CameraModel,
 ) -> None:
-    # Another thread flips the glyphs between two drawable letters and an undrawable code point,
-    # and the kinds between valid and invalid values, as fast as it can. Each frame must be the
-    # frame of one consistent state, or a clean ValueError for a state with a bad value.
+    # Another thread flips the glyph on a block's top face between two drawable letters and an
+    # undrawable code point, and the block's kind between valid and invalid values, as fast as
+    # it can (single-element stores: numpy may release the GIL inside larger assignments, which
+    # would make a mixed but valid state). Each frame must be the frame of one consistent
+    # state, or a clean ValueError for a state with a bad value.
     renderer = vision.Renderer(camera)
-    scene = letters_scene("AAA")
-    blocks = scene.kind == int(vision.BoxKind.BLOCK)
+    scene = letters_scene("A")
+    block, top = 1, int(vision.Face.PLUS_Z)
     X = down_camera()
     good = {}
     for letter in "AB":
-        scene.glyphs[blocks] = ord(letter)
+        scene.glyphs[block, top] = ord(letter)
         good[letter] = renderer.render(X, scene).copy()
+    assert not np.array_equal(good["A"], good["B"])
     states: list[Callable[[], None]] = [
-        lambda: scene.glyphs.__setitem__(blocks, ord("A")),
-        lambda: scene.glyphs.__setitem__(blocks, ord("B")),
-        lambda: scene.glyphs.__setitem__(blocks, 0x7FFFFFFF),
-        lambda: scene.kind.__setitem__(blocks, 99),
-        lambda: scene.kind.__setitem__(blocks, int(vision.BoxKind.BLOCK)),
-        lambda: scene.glyphs.__setitem__(blocks, ord("A")),
+        lambda: scene.glyphs.__setitem__((block, top), ord("A")),
+        lambda: scene.glyphs.__setitem__((block, top), ord("B")),
+        lambda: scene.glyphs.__setitem__((block, top), 0x7FFFFFFF),
+        lambda: scene.kind.__setitem__(block, 99),
+        lambda: scene.kind.__setitem__(block, int(vision.BoxKind.BLOCK)),
+        lambda: scene.glyphs.__setitem__((block, top), ord("A")),
     ]
     stop = threading.Event()
     rendered = {"frames": 0, "refused": 0}
