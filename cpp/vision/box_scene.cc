@@ -15,6 +15,13 @@ void validate_rigid(const double* X, const std::string& what) {
                                   std::to_string(i % 4) + "] is not finite");
     }
   }
+  for (int i : {3, 7, 11}) {
+    if (std::abs(X[i]) > kMaxSceneExtent) {
+      throw std::invalid_argument(what + ": translation element [" + std::to_string(i / 4) +
+                                  ", 3] = " + std::to_string(X[i]) + " is beyond " +
+                                  std::to_string(kMaxSceneExtent) + " m");
+    }
+  }
   if (X[12] != 0.0 || X[13] != 0.0 || X[14] != 0.0 || X[15] != 1.0) {
     throw std::invalid_argument(what + ": last row must be [0, 0, 0, 1]");
   }
@@ -34,9 +41,11 @@ void validate_scene(const BoxSceneView& scene) {
     validate_rigid(scene.pose + 16 * i, "pose[" + row + "]");
     for (int k = 0; k < 3; ++k) {
       const double s = scene.size[3 * i + k];
-      if (!std::isfinite(s) || !(s > 0.0)) {
+      if (!std::isfinite(s) || !(s > 0.0) || s > kMaxSceneExtent) {
         throw std::invalid_argument("size[" + row + ", " + std::to_string(k) +
-                                    "] must be positive and finite, got " + std::to_string(s));
+                                    "] must be positive and at most " +
+                                    std::to_string(kMaxSceneExtent) + " m, got " +
+                                    std::to_string(s));
       }
     }
     const std::int32_t kind = scene.kind[i];

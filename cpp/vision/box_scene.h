@@ -76,13 +76,18 @@ class BoxSceneCopy {
   std::size_t count_ = 0;
 };
 
-/// Checks every row of a scene: rigid, finite poses; positive, finite sizes; known kinds.
+/// Largest translation and box size a scene may hold, metres: ten kilometres, far beyond any
+/// workspace, and near enough that every projected coordinate stays a modest number.
+constexpr double kMaxSceneExtent = 1e4;
+
+/// Checks every row of a scene: rigid, finite poses within kMaxSceneExtent; positive sizes up
+/// to kMaxSceneExtent; known kinds.
 /// Glyph code points are checked by whoever draws them (the renderer knows its glyph set).
 /// @throws std::invalid_argument naming the first bad row and field.
 void validate_scene(const BoxSceneView& scene);
 
 /// Checks that a 4x4 row-major matrix is a finite rigid transform (orthonormal rotation with
-/// determinant +1 to 1e-6, last row 0 0 0 1).
+/// determinant +1 to 1e-6, last row 0 0 0 1) whose translation is within kMaxSceneExtent.
 /// @throws std::invalid_argument naming `what`.
 void validate_rigid(const double* X, const std::string& what);
 

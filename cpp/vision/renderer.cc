@@ -48,6 +48,13 @@ inline int ceil_int(double v) {
   return i + (static_cast<double>(i) < v ? 1 : 0);
 }
 
+// ceil_int of a coordinate first clamped to [-1, extent + 1]: the same answer for every use
+// below (rows and columns outside the raster are cut anyway), and defined for the huge or NaN
+// coordinates of a face far off to the side (NaN clamps to -1).
+inline int ceil_within(double v, int extent) {
+  return ceil_int(std::min(std::max(-1.0, v), extent + 1.0));
+}
+
 // Index of the box corner with the given signs (+1/-1) along x, y, z.
 int corner_index(const int sign[3]) {
   return (sign[0] > 0 ? 1 : 0) | (sign[1] > 0 ? 2 : 0) | (sign[2] > 0 ? 4 : 0);
@@ -142,8 +149,16 @@ Renderer::Renderer(const CameraModel& camera, bool color)
     // pixel of margin.
     ideal_cx_ = 1.0 - std::floor(min_x);
     ideal_cy_ = 1.0 - std::floor(min_y);
-    ideal_width_ = static_cast<int>(std::ceil(max_x + ideal_cx_)) + 2;
-    ideal_height_ = static_cast<int>(std::ceil(max_y + ideal_cy_)) + 2;
+    // A lens that spreads the image far beyond its size would need a raster too large to keep.
+    const double ideal_w = std::ceil(max_x + ideal_cx_) + 2, ideal_h = std::ceil(max_y + ideal_cy_) + 2;
+    if (!(ideal_w <= 4.0 * kMaxImageSide && ideal_h <= 4.0 * kMaxImageSide &&
+          ideal_w * ideal_h <= 4.0 * kMaxImagePixels)) {
+      throw std::invalid_argument("Renderer: the lens distortion spreads the image over " +
+                                  std::to_string(ideal_w) + "x" + std::to_string(ideal_h) +
+                                  " undistorted pixels, too many to rasterise");
+    }
+    ideal_width_ = static_cast<int>(ideal_w);
+    ideal_height_ = static_cast<int>(ideal_h);
     gather_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       const long gx = std::lround(fx * ray_x_[i] + ideal_cx_);
@@ -195,13 +210,13 @@ void Renderer::rasterize(const Eigen::Vector2d* v, int count, double A, double B
     ymin = std::min(ymin, p->y());
     ymax = std::max(ymax, q->y());
     if (p->y() == q->y()) continue;
-    edges[n++] = {p->y(), p->x(), (q->x() - p->x()) / (q->y() - p->y()), ceil_int(p->y()),
-                  ceil_int(q->y())};
+    edges[n++] = {p->y(), p->x(), (q->x() - p->x()) / (q->y() - p->y()),
+                  ceil_within(p->y(), ideal_height_), ceil_within(q->y(), ideal_height_)};
   }
   // Pixel centres sit at integer coordinates; a pixel is covered if its centre is inside, with
   // the half-open rule (left and top edges in, right and bottom out).
-  const int y_begin = std::max(0, ceil_int(ymin));
-  const int y_end = std::min(ideal_height_, ceil_int(ymax));
+  const int y_begin = std::max(0, ceil_within(ymin, ideal_height_));
+  const int y_end = std::min(ideal_height_, ceil_within(ymax, ideal_height_));
   const float a = static_cast<float>(A);
   for (int y = y_begin; y < y_end; ++y) {
     double xl = std::numeric_limits<double>::infinity(), xr = -xl;
@@ -213,8 +228,8 @@ void Renderer::rasterize(const Eigen::Vector2d* v, int count, double A, double B
       xr = std::max(xr, x);
     }
     if (!(xl < xr)) continue;
-    const int xs = std::max(0, ceil_int(xl));
-    const int xe = std::min(ideal_width_, ceil_int(xr));
+    const int xs = std::max(0, ceil_within(xl, ideal_width_));
+    const int xe = std::min(ideal_width_, ceil_within(xr, ideal_width_));
     if (xs >= xe) continue;
     const std::size_t row = static_cast<std::size_t>(y) * ideal_width_;
     kernels::depth_span(depth_.data() + row, ids_.data() + row, xs, xe, a,

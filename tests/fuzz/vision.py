@@ -431,7 +431,9 @@ def _generate_render(rng: random.Random) -> bytes:
 # --- Camera model --------------------------------------------------------------------------
 
 # Camera inputs: width, height (int32), fx, fy, cx, cy, k1, k2, p1, p2, k3 (doubles), a depth,
-# an operation byte and a point count (uint16), then the points' coordinates (doubles).
+# an operation byte and a point count (uint16), then the points' coordinates (doubles). The
+# operations: project, distort, undistort, back_project, rays, window and scaled, or drawing a
+# scene through the camera (a block `depth` below it).
 
 
 def _camera_input(camera: vision.CameraModel, points: NDArray[np.float64], op: int) -> bytes:
@@ -448,24 +450,28 @@ def _run_camera(data: bytes) -> None:
     depth = r.f64()
     op, count = r.u8(), r.u16()
     camera = vision.CameraModel(width, height, fx, fy, cx, cy, tuple(k))
-    dim = 3 if op % 6 == 0 else 2
+    dim = 3 if op % 7 == 0 else 2
     raw = r.take(count * dim * 8)
     points = np.frombuffer(raw, "<f8").reshape(count, dim)
-    if op % 6 == 0:
+    if op % 7 == 0:
         pixels = camera.project(points)
         assert pixels.shape == (count, 2)
-    elif op % 6 == 1:
+    elif op % 7 == 1:
         camera.distort(points)
-    elif op % 6 == 2:
+    elif op % 7 == 2:
         camera.undistort(points)
-    elif op % 6 == 3:
+    elif op % 7 == 3:
         camera.back_project(points, depth)
-    elif op % 6 == 4:
+    elif op % 7 == 4:
         rays = camera.rays(points)
         assert rays.shape == (count, 3)
-    else:
-        camera.window(int(abs(depth)) % 2**31, count, max(1, width // 2), max(1, height // 2))
+    elif op % 7 == 5:
+        x0 = int(abs(depth)) % 2**31 if math.isfinite(depth) else 0
+        camera.window(x0, count, max(1, width // 2), max(1, height // 2))
         camera.scaled(depth)
+    elif width * height <= 20_000:  # draw a block through this camera (small ones only)
+        X = vision.look_at((0.0, 0.0, depth), (1e-6, 0.0, 0.0), (1, 0, 0))
+        vision.Renderer(camera).render(X, _table_scene("A", count))
     assert camera.max_radius > 0 and all(math.isfinite(f) for f in camera.field_of_view)
 
 
@@ -476,7 +482,7 @@ def _camera_seeds() -> tuple[bytes, ...]:
         vision.CameraModel.baxter_hand(640, 400),
         vision.CameraModel(64, 48, 60, 60, 31.5, 23.5),
     ]
-    return tuple(_camera_input(c, grid if op else points, op) for c in cams for op in range(6))
+    return tuple(_camera_input(c, grid if op else points, op) for c in cams for op in range(7))
 
 
 def _generate_camera(rng: random.Random) -> bytes:
@@ -612,7 +618,7 @@ TARGETS = [
         seeds=_CAMERA_SEEDS,
     ),
     Target(
-        name="spatial.scene_arrays",
+        name="vision.spatial_scene",
         generate=_generate_spatial,
         run=_run_spatial,
         expected=(*_BAD, CogbaxterError),

@@ -101,6 +101,36 @@ def test_non_finite_poses_and_sizes_are_refused(renderer: vision.Renderer, bad: 
         renderer.render(X, builder.build())
 
 
+def test_scenes_beyond_ten_kilometres_are_refused(renderer: vision.Renderer) -> None:
+    # Such coordinates once reached the rasteriser's float-to-int conversions out of range.
+    builder = table_scene()
+    builder.add_block("A", on_table(0.75, 0.0))
+    scene = builder.build()
+    scene.pose[1, 1, 3] = 1e300
+    with pytest.raises(ValueError, match=r"pose\[1\]: translation"):
+        renderer.render(down_camera(), scene)
+    scene = builder.build()
+    scene.size[0, 0] = 1e300
+    with pytest.raises(ValueError, match=r"size\[0, 0\] must be positive and at most"):
+        renderer.render(down_camera(), scene)
+    X = down_camera()
+    X[0, 3] = -2e4
+    with pytest.raises(ValueError, match="X_WorldCamera: translation"):
+        renderer.render(X, builder.build())
+
+
+def test_extreme_but_valid_cameras_draw_without_harm() -> None:
+    # Focal lengths from a pinhole to a telescope, the principal point far off the image:
+    # faces then project to coordinates far outside the raster, which must simply be cut.
+    builder = table_scene()
+    builder.add_block("A", on_table(0.75, 0.0))
+    scene = builder.build()
+    for f, c in [(1e-3, 20.0), (1e7, 20.0), (50.0, 1e7), (50.0, -1e7)]:
+        camera = vision.CameraModel(40, 30, f, f, c, 15.0)
+        frame = vision.Renderer(camera).render(down_camera(height=0.02), scene)
+        assert frame.shape == (30, 40)
+
+
 def test_bad_kinds_and_glyphs_are_refused(renderer: vision.Renderer) -> None:
     builder = table_scene()
     builder.add_block("A", on_table(0.75, 0.0))
