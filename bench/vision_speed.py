@@ -5,7 +5,7 @@ blocks, a set of rendered frames (camera 0.3-0.6 m above a table, nominal light,
 2), and in the same run ArUco frames of the same size with the same number of markers: the
 same table rendered without blocks, with 4x4 ArUco markers (white quiet zone) pasted where the
 blocks' labels were, at the same size and angle, and the same noise. Both detectors are called
-from Python through their public call (``Detector.detect`` returning dataclasses, and
+from Python through their public call (``Detector.detect`` returning ``Detection`` records, and
 ``cv2.aruco.ArucoDetector.detectMarkers``), interleaved frame by frame, one thread each
 (``cv2.setNumThreads(1)``; the block detector never uses more). The ratio is ours / ArUco.
 
