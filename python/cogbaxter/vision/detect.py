@@ -169,7 +169,9 @@ class Detector:
         return self._model.decimation
 
     def statistics(self) -> tuple[dict[str, int], list[tuple[str, float, float]]]:
-        """What happened to the last frame's candidates.
+        """What happened to the candidates of the last frame this detector read.
+
+        A detector shared between threads reports the frame of whichever call ran last.
 
         Returns:
             Counts (``contrast_tiles``, ``candidates``, then rejections by reason:
