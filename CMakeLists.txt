@@ -16,6 +16,23 @@ endif()
 # wheels switch them off in pyproject.toml.
 option(COGBAXTER_BUILD_TESTS "Build the gtest suite under tests/cpp" ${PROJECT_IS_TOP_LEVEL})
 
+# AddressSanitizer and UndefinedBehaviorSanitizer for the project's own code: the C++ tests and
+# the extension (third-party libraries stay uninstrumented). Use a separate build tree;
+# `scripts/fuzz --sanitize` configures build/sanitize with it and runs the tests and the fuzz
+# targets there, preloading the sanitizer runtime into the (uninstrumented) interpreter.
+option(COGBAXTER_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(COGBAXTER_SANITIZE)
+  # Every undefined behaviour aborts (no recovery), so that a fuzz run reports it as a crash.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(COGBAXTER_SANITIZE)
+  set(COGBAXTER_STUBS_DEFAULT OFF)
+else()
+  set(COGBAXTER_STUBS_DEFAULT ON)
+endif()
+
 include(cpp/cmake/dependencies.cmake)
 
 add_subdirectory(cpp)

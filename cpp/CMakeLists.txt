@@ -19,3 +19,19 @@ target_sources(_core PRIVATE kinematics/kinematics_py.cc spatial/spatial_py.cc v
 target_link_libraries(_core PRIVATE cogbaxter_common cogbaxter::warnings)
 target_link_libraries(_core PRIVATE cogbaxter_kinematics cogbaxter_spatial cogbaxter_vision)
 install(TARGETS _core LIBRARY DESTINATION cogbaxter)
+
+# Typing stubs of the extension, one .pyi per submodule, generated from the module just built
+# (pybind11-stubgen imports it) and installed beside it as cogbaxter/_core/*.pyi. Off in the
+# sanitizer build, whose extension cannot be imported by an uninstrumented interpreter.
+option(COGBAXTER_STUBS "Generate typing stubs of cogbaxter._core (needs pybind11-stubgen)"
+       ${COGBAXTER_STUBS_DEFAULT})
+if(COGBAXTER_STUBS)
+  set(_cogbaxter_stubs ${CMAKE_CURRENT_BINARY_DIR}/stubs)
+  add_custom_command(TARGET _core POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${_cogbaxter_stubs}
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/stubgen.py
+            $<TARGET_FILE:_core> ${PROJECT_SOURCE_DIR}/python ${_cogbaxter_stubs}
+    COMMENT "Typing stubs of cogbaxter._core (pybind11-stubgen)"
+    VERBATIM)
+  install(DIRECTORY ${_cogbaxter_stubs}/cogbaxter/_core DESTINATION cogbaxter)
+endif()

@@ -391,18 +391,6 @@ IkResult IkSolver::search(const Eigen::Isometry3d& X_BaseTarget, const Eigen::Ve
 
 namespace {
 
-void check_options(const IkOptions& options) {
-  if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
-    throw std::invalid_argument("options.tolerance must be a positive finite number");
-  }
-  if (!(options.timeout > 0.0)) {
-    throw std::invalid_argument("options.timeout must be positive (seconds; inf for none)");
-  }
-  if (options.max_attempts < 0) {
-    throw std::invalid_argument("options.max_attempts must be >= 0 (0 for no limit)");
-  }
-}
-
 void check_pose(const Eigen::Isometry3d& X, const char* name) {
   if (!X.matrix().allFinite()) {
     throw std::invalid_argument(std::string(name) + ": pose is not finite");
@@ -418,6 +406,23 @@ void check_pose(const Eigen::Isometry3d& X, const char* name) {
 }
 
 }  // namespace
+
+void check_options(const IkOptions& options) {
+  if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
+    throw std::invalid_argument("options.tolerance must be a positive finite number");
+  }
+  if (!(options.timeout > 0.0)) {
+    throw std::invalid_argument("options.timeout must be positive (seconds; inf for none)");
+  }
+  if (options.max_attempts < 0) {
+    throw std::invalid_argument("options.max_attempts must be >= 0 (0 for no limit)");
+  }
+  if (std::isinf(options.timeout) && options.max_attempts == 0) {
+    throw std::invalid_argument(
+        "options.timeout = inf with options.max_attempts = 0 leaves the solve without any "
+        "budget; give a finite timeout or a positive max_attempts");
+  }
+}
 
 IkResult IkSolver::solve(const Eigen::Isometry3d& X_BaseTarget,
                          const Eigen::Ref<const Eigen::VectorXd>& seed, const IkOptions& options) {

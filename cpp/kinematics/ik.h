@@ -38,18 +38,32 @@ enum class IkStatus {
 /// "success", "unreachable", "joint_limits" or "timeout".
 const char* to_string(IkStatus status);
 
+/// The settings of one solve. A solve always ends: with a solution, with a verdict
+/// (unreachable, joint_limits), or when one of its two budgets runs out. The search restarts
+/// from random configurations and has no end of its own on a target that is attained only
+/// outside the joint limits, or not at all, so at least one budget must be finite: a timeout
+/// of +infinity with max_attempts = 0 is refused. A solve does not look at Python's signals
+/// (the bindings release the GIL meanwhile), so Ctrl-C waits for the budget to run out.
 struct IkOptions {
   /// Success when every component of the pose error is below this: position in m and the
   /// rotation vector in rad, both in the base frame (KDL's and TRAC-IK's criterion).
   double tolerance = 1e-5;
-  /// Wall-clock budget of one solve, in seconds; +infinity for none.
+  /// Wall-clock budget of one solve, in seconds; +infinity for none (max_attempts then
+  /// bounds the solve).
   double timeout = 5e-3;
-  /// Budget of attempts (the first from the seed, then restarts); 0 for no limit. With an
-  /// infinite timeout this makes every solve deterministic.
+  /// Budget of attempts (the first from the seed, then restarts), each at most 61
+  /// Levenberg-Marquardt iterations; 0 for no limit (the timeout then bounds the solve). With
+  /// an infinite timeout this makes every solve deterministic.
   int max_attempts = 0;
   /// Seeds the generator of restart configurations; each solve starts it afresh.
   std::uint64_t random_seed = 0;
 };
+
+/// Checks `options` as every solve does.
+/// @throws std::invalid_argument naming the option: a tolerance that is not positive and
+///   finite, a timeout that is not positive (NaN included), a negative max_attempts, or no
+///   finite budget at all (timeout = +infinity with max_attempts = 0).
+void check_options(const IkOptions& options);
 
 struct IkResult {
   IkStatus status = IkStatus::timeout;

@@ -106,6 +106,12 @@ void register_kinematics(py::module_ m) {
             if (out.is_none()) {
               result = py::array_t<double, py::array::c_style>({count, py::ssize_t{4}, py::ssize_t{4}});
             } else {
+              // A list would be converted to a temporary array, and the caller's buffer left
+              // unwritten.
+              if (!py::isinstance<py::array>(out)) {
+                throw py::type_error("out: expected a float64 numpy array to write into, got " +
+                                     std::string(py::str(py::type::of(out).attr("__name__"))));
+              }
               result = np::as_array<double>(out, "out");
               np::require_shape(result, {count, 4, 4}, "out");
               if (!result.writeable()) throw py::value_error("out: array is read-only");
@@ -156,6 +162,7 @@ void register_kinematics(py::module_ m) {
              o.timeout = timeout;
              o.max_attempts = max_attempts;
              o.random_seed = random_seed;
+             cogbaxter::kinematics::check_options(o);  // refused at construction, not at a solve
              return o;
            }),
            py::arg("tolerance") = IkOptions{}.tolerance, py::arg("timeout") = IkOptions{}.timeout,

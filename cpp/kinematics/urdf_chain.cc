@@ -6,12 +6,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <sstream>
+#include <system_error>
+#include <vector>
 
 #include "common/error.h"
+#include "kinematics/xml_check.h"
 
 namespace cogbaxter::kinematics {
 
@@ -37,8 +43,84 @@ std::mutex& urdfdom_log_mutex() {
   return mutex;
 }
 
+std::string element_position(const std::string& source, const TiXmlElement& element) {
+  return source + ':' + std::to_string(std::max(element.Row(), 1)) + ':' +
+         std::to_string(std::max(element.Column(), 1));
+}
+
+// The joints must form a forest: urdfdom accepts a link that is the child of two joints, a
+// joint whose parent is its child, and a cycle that does not contain the root, and then the
+// walk up from a tip never ends (and urdfdom's links, which own their children, leak). So
+// the joints are checked on the XML, before urdfdom builds anything from them.
+void check_joint_tree(const TiXmlDocument& document, const std::string& source) {
+  const TiXmlElement* robot = document.FirstChildElement("robot");
+  if (!robot) return;  // urdfdom says so
+  struct Edge {
+    std::string joint, parent;
+    const TiXmlElement* element;
+  };
+  std::map<std::string, Edge> parent_of;  // child link -> the joint that carries it
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint;
+       joint = joint->NextSiblingElement("joint")) {
+    const char* name = joint->Attribute("name");
+    const TiXmlElement* parent_element = joint->FirstChildElement("parent");
+    const TiXmlElement* child_element = joint->FirstChildElement("child");
+    const char* parent = parent_element ? parent_element->Attribute("link") : nullptr;
+    const char* child = child_element ? child_element->Attribute("link") : nullptr;
+    if (!name || !parent || !child) continue;  // urdfdom names what is missing
+    if (std::string(parent) == child) {
+      throw Error(element_position(source, *joint) + ": joint '" + name + "' has link '" + child +
+                  "' as both its parent and its child");
+    }
+    const auto [it, inserted] = parent_of.emplace(child, Edge{name, parent, joint});
+    if (!inserted) {
+      throw Error(element_position(source, *joint) + ": link '" + child +
+                  "' is the child of two joints, '" + it->second.joint + "' (at " +
+                  element_position(source, *it->second.element) + ") and '" + name + "'");
+    }
+  }
+  // Every link has at most one parent now, so walking up from each link either reaches a
+  // root, or a link already known to reach one, or comes back to itself.
+  enum class Mark { on_walk, reaches_root };
+  std::map<std::string, Mark> marks;
+  std::vector<const std::string*> walk;
+  for (const auto& entry : parent_of) {
+    walk.clear();
+    const std::string* link = &entry.first;
+    while (true) {
+      const auto mark = marks.find(*link);
+      if (mark != marks.end()) {
+        if (mark->second == Mark::reaches_root) break;
+        // Down the cycle from `link`: parent -> child, as the joints attach them.
+        std::string cycle = *link;
+        int shown = 0;
+        for (auto step = walk.rbegin(); step != walk.rend() && **step != *link; ++step) {
+          if (++shown > 8) {
+            cycle += " -> ...";
+            break;
+          }
+          cycle += " -> " + **step;
+        }
+        const Edge& closing = parent_of.at(*link);
+        throw Error(element_position(source, *closing.element) + ": joint '" + closing.joint +
+                    "' closes a cycle: link '" + *link + "' is its own ancestor (" + cycle +
+                    " -> " + *link + ")");
+      }
+      marks.emplace(*link, Mark::on_walk);
+      walk.push_back(link);
+      const auto up = parent_of.find(*link);
+      if (up == parent_of.end()) break;
+      link = &up->second.parent;
+    }
+    for (const std::string* visited : walk) marks[*visited] = Mark::reaches_root;
+  }
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source) {
-  // TinyXML first, for the line and column of a syntax error (urdfdom drops them).
+  // TinyXML and urdfdom recurse once per nested element and misread some malformed text, so a
+  // non-recursive scan goes first; TinyXML then for the joint graph and for the line and
+  // column of whatever else is wrong (urdfdom drops them).
+  check_xml(xml, source);
   TiXmlDocument document;
   document.Parse(xml.c_str());
   if (document.Error()) {
@@ -47,6 +129,7 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
             << std::max(document.ErrorCol(), 1) << ": malformed XML: " << document.ErrorDesc();
     throw Error(message.str());
   }
+  check_joint_tree(document, source);
   std::lock_guard<std::mutex> lock(urdfdom_log_mutex());
   CapturedLog captured;
   console_bridge::useOutputHandler(&captured);
@@ -121,6 +204,17 @@ ChainLink to_chain_link(const urdf::Joint& joint, const std::string& source) {
 
 ChainDescription chain_from_urdf_file(const std::string& path, const std::string& base,
                                       const std::string& tip) {
+  if (path.find('\0') != std::string::npos) throw Error("URDF path contains a NUL character");
+  // Only regular files: a FIFO or a device such as /dev/zero would block or never end.
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (error || !std::filesystem::exists(status)) throw Error(path + ": cannot open URDF file");
+  if (!std::filesystem::is_regular_file(status)) throw Error(path + ": not a regular file");
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (!error && size > XmlLimits{}.max_bytes) {
+    throw Error(path + ": " + std::to_string(size) + " bytes, more than the " +
+                std::to_string(XmlLimits{}.max_bytes) + " a URDF may have");
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) throw Error(path + ": cannot open URDF file");
   std::ostringstream text;

@@ -14,7 +14,8 @@ function(cogbaxter_add_gtest module)
 endfunction()
 
 cogbaxter_add_gtest(kinematics
-  SOURCES kinematics/test_urdf_chain.cc kinematics/test_chain.cc kinematics/test_ik.cc
+  SOURCES kinematics/test_xml_check.cc kinematics/test_urdf_chain.cc kinematics/test_chain.cc
+          kinematics/test_ik.cc
   LIBS cogbaxter_kinematics)
 cogbaxter_add_gtest(spatial
   SOURCES spatial/test_scene.cc spatial/test_gripper.cc spatial/test_queries.cc

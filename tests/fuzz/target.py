@@ -9,7 +9,12 @@ a hang (over ``time_limit``) or a memory blow-up (over ``memory_limit``) is caug
 with the input that caused it, instead of taking the runner down.
 
 A target passes on an input when ``run`` returns normally, or raises one of ``expected``: the
-exception types its entry point documents for bad input. Anything else is a finding.
+exception types its entry point documents for bad input. Anything else is a finding. ``run``
+may also check what the entry point returned and raise ``AssertionError`` (a finding) when a
+documented guarantee does not hold.
+
+Target modules import this contract as ``from tests.fuzz.target import Target``; the runners
+make that import work however they are started (``runner.py`` explains).
 """
 
 from __future__ import annotations
@@ -32,6 +37,8 @@ class Target:
         seeds: valid inputs to mutate from (the corpus the campaign starts with).
         time_limit: seconds one input may take before it counts as a hang.
         memory_limit: bytes of address space the child may use before it counts as a blow-up.
+        smoke_inputs: how many generated inputs (after the seeds) the smoke test runs, from a
+            fixed seed so that it is deterministic; about two seconds' worth.
     """
 
     name: str
@@ -41,3 +48,4 @@ class Target:
     seeds: tuple[bytes, ...] = field(default=(), repr=False)
     time_limit: float = 5.0
     memory_limit: int = 4 << 30
+    smoke_inputs: int = 40

@@ -2,12 +2,21 @@
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from cogbaxter._core import kinematics as _kin
+
+
+def _text(value: object, name: str) -> bytes:
+    """A str argument as the UTF-8 bytes the compiled loader takes. Lone surrogates pass
+    through as bytes that are not UTF-8, which the loader reports with their line and column.
+    """
+    if not isinstance(value, str):
+        raise TypeError(f"{name}: expected a str, got {type(value).__name__}")
+    return value.encode("utf-8", "surrogatepass")
 
 
 class Chain:
@@ -30,14 +39,22 @@ class Chain:
         self._core = core
 
     @classmethod
-    def from_urdf(cls, path: str | Path, base: str, tip: str) -> Chain:
+    def from_urdf(cls, path: str | os.PathLike[str], base: str, tip: str) -> Chain:
         """Reads the chain ``base`` -> ``tip`` from a URDF file."""
-        return cls(_kin.Chain.from_urdf_file(str(path), base, tip))
+        if not isinstance(path, str | os.PathLike):
+            raise TypeError(f"path: expected a str or a path, got {type(path).__name__}")
+        return cls(
+            _kin.Chain.from_urdf_file(os.fsencode(path), _text(base, "base"), _text(tip, "tip"))
+        )
 
     @classmethod
     def from_urdf_string(cls, xml: str, base: str, tip: str, source: str = "<string>") -> Chain:
         """Parses the chain ``base`` -> ``tip`` from URDF text; ``source`` names it in errors."""
-        return cls(_kin.Chain.from_urdf_string(xml, base, tip, source))
+        return cls(
+            _kin.Chain.from_urdf_string(
+                _text(xml, "xml"), _text(base, "base"), _text(tip, "tip"), _text(source, "source")
+            )
+        )
 
     @property
     def base(self) -> str:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import enum
+import numbers
 import threading
 from dataclasses import dataclass, field
 
@@ -31,15 +32,27 @@ class IkStatus(enum.Enum):
 class IkOptions:
     """Settings of one solve.
 
+    A solve always ends: with a solution, with a verdict (``UNREACHABLE``, ``JOINT_LIMITS``) or
+    when a budget runs out. On a target attained only outside the limits, or not at all, the
+    random restarts have no end of their own, so at least one budget must be finite:
+    ``timeout=math.inf`` with ``max_attempts=0`` is refused. Ctrl-C waits for the budget to
+    run out (the solve runs in C++ with the GIL released).
+
     Attributes:
         tolerance: success when every component of the pose error is below it: position in
             metres and the rotation vector in radians, both in the base frame (KDL's and
             TRAC-IK's criterion).
         timeout: wall-clock budget in seconds (``math.inf`` for none).
-        max_attempts: budget of attempts (the first from the seed, then random restarts);
-            0 for no limit. With ``timeout=math.inf`` it makes every solve deterministic.
+        max_attempts: budget of attempts (the first from the seed, then random restarts; each
+            at most 61 iterations); 0 for no limit. With ``timeout=math.inf`` it makes every
+            solve deterministic.
         random_seed: seeds the generator of restart configurations, afresh at each solve: the
             same inputs and seed give the same answer unless the solve ends by timeout.
+
+    Raises:
+        TypeError: for an option of the wrong type (``max_attempts`` and ``random_seed`` are
+            integers, the others real numbers).
+        ValueError: for an option out of range, or no finite budget; the message names it.
     """
 
     tolerance: float = 1e-5
@@ -49,8 +62,14 @@ class IkOptions:
     _core: _kin.IkOptions = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
+        for name, kind in _OPTION_TYPES.items():
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, kind):
+                raise TypeError(f"{name}: expected {_KIND_NAMES[kind]}, got {type(value).__name__}")
         if not 0 <= self.random_seed < 2**64:
             raise ValueError(f"random_seed: expected 0 <= seed < 2**64, got {self.random_seed}")
+        if self.max_attempts >= 2**31:
+            raise ValueError(f"max_attempts: expected fewer than 2**31, got {self.max_attempts}")
         core = _kin.IkOptions(
             tolerance=float(self.tolerance),
             timeout=float(self.timeout),
@@ -60,6 +79,13 @@ class IkOptions:
         object.__setattr__(self, "_core", core)
 
 
+_OPTION_TYPES: dict[str, type] = {
+    "tolerance": numbers.Real,
+    "timeout": numbers.Real,
+    "max_attempts": numbers.Integral,
+    "random_seed": numbers.Integral,
+}
+_KIND_NAMES: dict[type, str] = {numbers.Real: "a real number", numbers.Integral: "an integer"}
 _DEFAULT_OPTIONS = IkOptions()
 
 

@@ -255,5 +255,41 @@ TEST(Ik, BadArgumentsAreRejected) {
   EXPECT_NO_THROW(solver.solve(X, hair, deterministic()));
 }
 
+TEST(Ik, EverySolveEndsWithinItsBudgetAndNoBudgetIsRefused) {
+  const auto shoulder = Chain::from_urdf_file(baxter_urdf(), "base", "left_upper_shoulder");
+  IkSolver solver(shoulder);
+  const Eigen::Isometry3d X = shoulder->forward_kinematics(Eigen::VectorXd::Constant(1, 2.5));
+  // Attained only outside the limits: this ran for ever with neither budget.
+  IkOptions unbounded;
+  unbounded.timeout = kInf;
+  unbounded.max_attempts = 0;
+  try {
+    check_options(unbounded);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("options.timeout = inf with options.max_attempts = 0"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(solver.solve(X, Eigen::VectorXd::Zero(1), unbounded), std::invalid_argument);
+  EXPECT_THROW(solver.solve_top_down(Eigen::Vector3d(0.5, 0.5, 0), 0, 4,
+                                     Eigen::VectorXd::Zero(1), unbounded),
+               std::invalid_argument);
+  // Either budget alone ends the search, which keeps looking for a solution within the limits
+  // until the budget is spent.
+  const IkResult by_attempts = solver.solve(X, Eigen::VectorXd::Zero(1), deterministic(40));
+  EXPECT_EQ(by_attempts.status, IkStatus::joint_limits) << by_attempts.message;
+  EXPECT_EQ(by_attempts.attempts, 40);
+  // A tolerance nothing attains: every limit-free attempt stalls near the target.
+  const auto arm = Chain::from_urdf_file(baxter_urdf(), "base", "left_gripper");
+  std::mt19937_64 rng(4);
+  IkOptions unattainable = deterministic(25);
+  unattainable.tolerance = 1e-300;
+  const IkResult r = IkSolver(arm).solve(arm->forward_kinematics(random_within_limits(*arm, rng)),
+                                        arm->mid_configuration(), unattainable);
+  EXPECT_EQ(r.status, IkStatus::timeout) << r.message;
+  EXPECT_EQ(r.attempts, 25);
+}
+
 }  // namespace
 }  // namespace cogbaxter::kinematics

@@ -162,5 +162,44 @@ TEST(UrdfChain, UnsupportedJointsAndBadLimitsAreRefused) {
                           "joint 'j': limits [0.5, -0.5] are not a finite interval");
 }
 
+// Joints whose links do not form a tree made the walk up from the tip run for ever.
+TEST(UrdfChain, JointsThatDoNotFormATreeAreRefusedNamingTheJointAndLink) {
+  const std::string links = R"(<robot name="r"><link name="a"/><link name="b"/><link name="c"/>
+    <link name="d"/>
+)";
+  const auto joint = [](const char* name, const char* parent, const char* child) {
+    return std::string("<joint name=\"") + name + "\" type=\"fixed\"><parent link=\"" + parent +
+           "\"/><child link=\"" + child + "\"/></joint>\n";
+  };
+  expect_error_containing(
+      [&] {
+        chain_from_urdf_string(links + joint("ab", "a", "b") + joint("loop", "b", "b") + "</robot>",
+                               "a", "b", "self.urdf");
+      },
+      "self.urdf:4:1: joint 'loop' has link 'b' as both its parent and its child");
+  expect_error_containing(
+      [&] {
+        chain_from_urdf_string(links + joint("ab", "a", "b") + joint("cb", "c", "b") + "</robot>",
+                               "a", "b", "two.urdf");
+      },
+      "two.urdf:4:1: link 'b' is the child of two joints, 'ab' (at two.urdf:3:1) and 'cb'");
+  // A cycle away from the root: a -> b is a tree; c -> d -> c hangs off nothing.
+  expect_error_containing(
+      [&] {
+        chain_from_urdf_string(
+            links + joint("ab", "a", "b") + joint("cd", "c", "d") + joint("dc", "d", "c") + "</robot>",
+            "a", "c", "cycle.urdf");
+      },
+      "joint 'dc' closes a cycle: link 'c' is its own ancestor (c -> d -> c)");
+  // Through the root's subtree: b -> c -> d -> b under a.
+  expect_error_containing(
+      [&] {
+        chain_from_urdf_string(links + joint("bc", "b", "c") + joint("cd", "c", "d") +
+                                   joint("db", "d", "b") + "</robot>",
+                               "a", "b", "cycle.urdf");
+      },
+      "closes a cycle");
+}
+
 }  // namespace
 }  // namespace cogbaxter::kinematics

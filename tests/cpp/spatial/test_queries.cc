@@ -126,6 +126,7 @@ TEST_F(QueryTest, RaysEnterBoxesAndCylindersExactlyEvenAtGrazingAngles) {
 
 TEST_F(QueryTest, EveryPointOfATopFaceIsVisibleFromAbove) {
   // Surface points at any distance and angle: never hidden by their own body.
+  int checked = 0;  // points in the image; the others say nothing about occlusion
   for (const double height : {0.2, 0.5, 1.0}) {
     for (const double x : {-0.1, 0.0, 0.15, 0.3}) {
       const Visibility v = scene.visibility(
@@ -133,10 +134,12 @@ TEST_F(QueryTest, EveryPointOfATopFaceIsVisibleFromAbove) {
           points({Eigen::Vector3d(0.012, -0.017, 2 * kBlock), Eigen::Vector3d(0.2, 0.02, kBlock)}));
       for (int i = 0; i < 2; ++i) {
         if (v.status[i] == ViewStatus::kOutside) continue;
+        ++checked;
         EXPECT_EQ(v.status[i], ViewStatus::kVisible) << height << " " << x << " " << i;
       }
     }
   }
+  EXPECT_GE(checked, 18) << "of the 24 points, 18 lie in the image; fewer would test little";
 }
 
 TEST_F(QueryTest, RayThatMeetsNothingSaysSo) {

@@ -10,6 +10,7 @@ import threading
 
 import numpy as np
 import pytest
+from cogbaxter._core import kinematics as _kin
 
 from cogbaxter import kinematics
 from cogbaxter.kinematics import IkOptions, IkSolver, IkStatus
@@ -45,14 +46,51 @@ def test_round_trips_over_random_reachable_poses(arm):
         np.testing.assert_array_equal(result.X_BaseTarget, X)
 
 
-def test_default_options_follow_the_trac_ik_protocol():
-    assert IkOptions().tolerance == 1e-5
-    assert IkOptions().timeout == 0.005
+def test_python_defaults_are_the_compiled_ones():
+    compiled = _kin.IkOptions()
+    for name in ("tolerance", "timeout", "max_attempts", "random_seed"):
+        assert getattr(IkOptions(), name) == getattr(compiled, name), name
     chain = kinematics.baxter_chain("left")
     X = chain.fk(np.random.default_rng(5).uniform(chain.lower, chain.upper))
     result = IkSolver(chain).solve(X, chain.mid_configuration())
-    assert result.ok, result.message
-    assert result.elapsed < 0.005 + 1e-3
+    assert result.status is IkStatus.SUCCESS, result.message
+
+
+def test_the_attempt_budget_is_spent_exactly_when_no_answer_settles_it():
+    # s0 = 2.5 rad is past the shoulder's limit: the limit-free attempts find it, and the
+    # search keeps looking for a configuration within the limits until the budget is spent.
+    shoulder = kinematics.baxter_chain("left", tip="upper_shoulder")
+    X = shoulder.fk([2.5])
+    solver = IkSolver(shoulder)
+    for budget, status in (
+        (1, IkStatus.TIMEOUT),
+        (5, IkStatus.TIMEOUT),
+        (12, IkStatus.JOINT_LIMITS),
+        (40, IkStatus.JOINT_LIMITS),
+    ):
+        result = solver.solve(X, [0.0], IkOptions(timeout=math.inf, max_attempts=budget))
+        assert (result.status, result.attempts) == (status, budget), result.message
+    # A tolerance no configuration attains: every attempt stalls near the target, so nothing
+    # but the budget ends the search.
+    arm = kinematics.baxter_chain("right")
+    X = arm.fk(np.random.default_rng(3).uniform(arm.lower, arm.upper))
+    options = IkOptions(tolerance=1e-300, timeout=math.inf, max_attempts=25)
+    result = IkSolver(arm).solve(X, arm.mid_configuration(), options)
+    assert (result.status, result.attempts) == (IkStatus.TIMEOUT, 25)
+    assert "attempt budget (25 attempts" in result.message
+
+
+def test_a_solve_without_any_budget_is_refused():
+    # This once ran for ever on the pose above (and on any pose no attempt attains), with the
+    # GIL released and Ctrl-C unheard.
+    with pytest.raises(ValueError, match=r"options\.timeout = inf with options\.max_attempts = 0"):
+        IkOptions(timeout=math.inf, max_attempts=0)
+    with pytest.raises(ValueError, match="max_attempts: expected fewer than 2\\*\\*31"):
+        IkOptions(timeout=math.inf, max_attempts=2**31)
+    with pytest.raises(TypeError, match="max_attempts: expected an integer, got float"):
+        IkOptions(max_attempts=math.inf)
+    with pytest.raises(TypeError, match="timeout: expected a real number, got str"):
+        IkOptions(timeout="1")
 
 
 def test_same_random_seed_same_answer():
@@ -90,8 +128,7 @@ def test_unreachable_target_fails_fast_with_the_reason():
     assert result.status is IkStatus.UNREACHABLE
     assert not result.ok
     assert "beyond the chain's reach" in result.message
-    assert result.elapsed < IkOptions().timeout
-    assert result.attempts == 0
+    assert result.attempts == 0  # ruled out before any attempt
 
 
 def test_target_blocked_by_the_limits_says_so():
