@@ -30,7 +30,9 @@ from cogbaxter.kinematics import Chain, IkOptions, IkSolver, IkStatus
 URDF = kinematics.baxter_urdf_path().read_bytes()
 BASE, TIP = "base", "left_gripper"
 NUMBER = re.compile(rb"-?\d+(\.\d+)?(e-?\d+)?")
-ELEMENT = re.compile(rb"<(link|joint)\b.*?</\1>", re.S)
+# Whole <link> and <joint> elements of the model, found once: searching mutated text (50,000
+# unclosed <link>s) with a lazy pattern is quadratic.
+ELEMENTS = tuple(m.span() for m in re.finditer(rb"<(link|joint)\b.*?</\1>", URDF, re.S))
 LINK_NAMES = re.findall(rb'<link name="([^"]+)"', URDF)
 BAD_NUMBERS = (
     b"nan",
@@ -80,20 +82,20 @@ def _delete(rng: random.Random, data: bytes) -> bytes:
     return data[:start] + data[end:]
 
 
+def _element(rng: random.Random, data: bytes) -> tuple[int, int]:
+    """A whole element while ``data`` is the model itself, else any span."""
+    return rng.choice(ELEMENTS) if data is URDF else _span(rng, data, 400)
+
+
 def _duplicate(rng: random.Random, data: bytes) -> bytes:
-    elements = list(ELEMENT.finditer(data))
-    if not elements:
-        start, end = _span(rng, data, 400)
-        return data[:end] + data[start:end] + data[end:]
-    element = rng.choice(elements)
-    copies = element.group(0) * rng.choice((1, 2, 50))
-    return data[: element.end()] + copies + data[element.end() :]
+    start, end = _element(rng, data)
+    return data[:end] + data[start:end] * rng.choice((1, 2, 50)) + data[end:]
 
 
 def _nest(rng: random.Random, data: bytes) -> bytes:
     depth = rng.choice((2, 50, 99, 100, 101, 1000, 50_000))
     name = rng.choice((b"a", b"link", b"visual"))
-    at = rng.choice([m.start() for m in ELEMENT.finditer(data)] or [0])
+    at = _element(rng, data)[0]
     closed = rng.random() < 0.5
     wrapper = b"<%s>" % name * depth + (b"</%s>" % name * depth if closed else b"")
     return data[:at] + wrapper + data[at:]
