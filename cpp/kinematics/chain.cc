@@ -105,6 +105,11 @@ Chain::Chain(ChainDescription description)
   } else {
     reach_ += X_pending.translation().norm();
   }
+  // The reach bounds every tip position, so a finite one keeps the kinematics finite.
+  if (!std::isfinite(reach_) || !p_BaseFirstJoint_.allFinite()) {
+    throw Error(description_.source + ": the chain " + description_.base + " -> " +
+                description_.tip + " is too long to compute with (its reach overflows)");
+  }
   // A little slack so that rounding never turns a reachable target into "unreachable".
   reach_ = reach_ * (1.0 + 1e-9) + 1e-12;
   const auto to_vector = [](const std::vector<double>& v) {

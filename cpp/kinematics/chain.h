@@ -29,7 +29,8 @@ class Chain {
  public:
   /// Builds the chain `base` -> `tip` of a URDF file.
   /// @throws cogbaxter::Error as chain_from_urdf_file (unreadable file, malformed URDF,
-  ///   unknown link, tip not below base, unsupported joint, bad limits).
+  ///   unknown link, tip not below base, unsupported joint, bad limits), or if the reach
+  ///   overflows.
   static std::shared_ptr<const Chain> from_urdf_file(const std::string& path,
                                                      const std::string& base,
                                                      const std::string& tip);
@@ -41,6 +42,7 @@ class Chain {
                                                        const std::string& source = "<string>");
 
   /// @throws std::invalid_argument if the description has no links.
+  /// @throws cogbaxter::Error if the links are so long that the reach overflows.
   explicit Chain(ChainDescription description);
 
   const ChainDescription& description() const { return description_; }

@@ -177,8 +177,10 @@ ChainLink to_chain_link(const urdf::Joint& joint, const std::string& source) {
   if (link.type == JointType::fixed) return link;
 
   const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
-  if (!(axis.norm() > 1e-12) || !axis.allFinite()) fail("axis is zero or not finite");
-  link.axis = axis.normalized();
+  // stableNorm: the plain norm of (1e200, 1e200, 0) overflows, and the axis would become zero.
+  const double norm = axis.allFinite() ? axis.stableNorm() : 0.0;
+  if (!(norm > 1e-12) || !std::isfinite(norm)) fail("axis is zero or not finite");
+  link.axis = axis / norm;
   if (joint.limits) {
     link.velocity = joint.limits->velocity;
     link.effort = joint.limits->effort;
@@ -192,7 +194,8 @@ ChainLink to_chain_link(const urdf::Joint& joint, const std::string& source) {
   if (!joint.limits) fail("a revolute or prismatic joint needs <limit lower=... upper=...>");
   link.lower = joint.limits->lower;
   link.upper = joint.limits->upper;
-  if (!std::isfinite(link.lower) || !std::isfinite(link.upper) || !(link.lower <= link.upper)) {
+  // The width too: random restarts draw from it, and [-1e308, 1e308] overflows.
+  if (!std::isfinite(link.upper - link.lower) || !(link.lower <= link.upper)) {
     std::ostringstream what;
     what << "limits [" << link.lower << ", " << link.upper << "] are not a finite interval";
     fail(what.str());

@@ -49,8 +49,9 @@ def _tool(name: str) -> str:
     return found
 
 
-def build_sanitized(jobs: int) -> Any:
-    """Configures and builds build/sanitize, runs its C++ tests, and returns how to use it."""
+def build_sanitized(jobs: int, gtests: bool) -> Any:
+    """Configures and builds build/sanitize, runs its C++ tests (unless ``gtests`` is false:
+    then only the extension is built), and returns how to use it."""
     cmake = _tool("cmake")
     if not (SANITIZE_BUILD / "CMakeCache.txt").exists():
         subprocess.run(
@@ -71,7 +72,8 @@ def build_sanitized(jobs: int) -> Any:
             ],
             check=True,
         )
-    subprocess.run([cmake, "--build", str(SANITIZE_BUILD), "-j", str(jobs)], check=True)
+    only = [] if gtests else ["--target", "_core"]
+    subprocess.run([cmake, "--build", str(SANITIZE_BUILD), "-j", str(jobs), *only], check=True)
     cores = sorted((SANITIZE_BUILD / "cpp").glob("_core*.so"))
     if not cores:
         sys.exit(f"fuzz: no _core extension in {SANITIZE_BUILD / 'cpp'}")
@@ -144,11 +146,16 @@ def main(argv: list[str] | None = None) -> int:
         help="time to minimise each finding (default 120)",
     )
     parser.add_argument("--jobs", type=int, default=2, help="build jobs for --sanitize")
+    parser.add_argument(
+        "--no-gtests",
+        action="store_true",
+        help="with --sanitize, build only the extension (skip the C++ tests)",
+    )
     parser.add_argument("--replay", type=Path, help="run one saved input of --target again")
     args = parser.parse_args(argv)
 
     found = select(runner.discover(), args.target)
-    sanitizer = build_sanitized(args.jobs) if args.sanitize else None
+    sanitizer = build_sanitized(args.jobs, not args.no_gtests) if args.sanitize else None
     if args.replay is not None:
         if len(found) != 1:
             sys.exit("fuzz: --replay needs exactly one --target")

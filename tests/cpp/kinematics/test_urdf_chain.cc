@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/error.h"
+#include "kinematics/chain.h"
 #include "kinematics/urdf_chain.h"
 #include "test_util.h"
 
@@ -199,6 +200,34 @@ TEST(UrdfChain, JointsThatDoNotFormATreeAreRefusedNamingTheJointAndLink) {
                                "a", "b", "cycle.urdf");
       },
       "closes a cycle");
+}
+
+TEST(UrdfChain, HugeNumbersAreRefusedOrHandledWithoutOverflow) {
+  const auto one_joint = [](const std::string& origin, const std::string& axis,
+                            const std::string& limits) {
+    return R"(<robot name="r"><link name="a"/><link name="b"/>
+      <joint name="j" type="prismatic"><parent link="a"/><child link="b"/>
+      <origin xyz=")" + origin + R"(" rpy="0 0 0"/><axis xyz=")" + axis + R"("/>
+      <limit )" + limits + R"( effort="1" velocity="1"/></joint></robot>)";
+  };
+  // An axis whose plain norm overflows is still a direction.
+  const ChainDescription big_axis =
+      chain_from_urdf_string(one_joint("0 0 0", "1e200 1e200 0", R"(lower="0" upper="1")"), "a", "b");
+  EXPECT_TRUE(big_axis.links[0].axis.isApprox(Eigen::Vector3d(1, 1, 0).normalized()));
+  // Limits whose width overflows: random restarts would draw infinities from them.
+  expect_error_containing(
+      [&] {
+        chain_from_urdf_string(one_joint("0 0 0", "1 0 0", R"(lower="-1e308" upper="1e308")"), "a",
+                               "b");
+      },
+      "joint 'j': limits [-1e+308, 1e+308] are not a finite interval");
+  // Offsets whose sum overflows would give infinite forward kinematics.
+  const std::string far = one_joint("0 0 0", "1 0 0", R"(lower="0" upper="1")").replace(
+      0, 16, R"(<robot name="r"><link name="c"/><joint name="f" type="fixed">
+      <origin xyz="1e308 1e308 1e308"/><parent link="b"/><child link="c"/></joint>)");
+  expect_error_containing(
+      [&] { Chain::from_urdf_string(far, "a", "c", "far.urdf"); },
+      "far.urdf: the chain a -> c is too long to compute with (its reach overflows)");
 }
 
 }  // namespace
