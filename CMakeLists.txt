@@ -23,8 +23,10 @@ option(COGBAXTER_BUILD_TESTS "Build the gtest suite under tests/cpp" ${PROJECT_I
 option(COGBAXTER_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(COGBAXTER_SANITIZE)
   # Every undefined behaviour aborts (no recovery), so that a fuzz run reports it as a crash.
+  # -O1 -g1 (line tables): the usual level for sanitizers, and Eigen-heavy files compile
+  # several times faster than at -O2 -g.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer)
+                      -fno-omit-frame-pointer -O1 -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(COGBAXTER_SANITIZE)

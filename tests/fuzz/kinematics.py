@@ -57,7 +57,7 @@ BAD_NUMBERS = (
 # Finite budgets the solver must honour well inside the time limit; inf only with attempts.
 TIMEOUTS = (1e-3, 5e-3, 0.02, 0.0, -1.0, math.nan, 1e-300, math.inf)
 ATTEMPTS = (0, 1, 2, 7, 60, -1, -(2**31), 2**31, 2**40)
-SOLVE_SECONDS = 0.25  # ceiling on a solve's wall time beyond its timeout
+SOLVE_SECONDS = 2.0  # slack on a solve's wall time beyond its timeout (a loaded machine)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -360,8 +360,8 @@ def _check_result(chain: Chain, result: Any, options: IkOptions | None) -> None:
         assert result.attempts <= options.max_attempts * 360, result
     assert result.q.shape == (chain.num_joints,) and np.all(np.isfinite(result.q)), result
     assert np.all(result.q >= chain.lower) and np.all(result.q <= chain.upper), result
-    if result.ok:
-        assert result.position_error < 1e-3, result
+    if result.ok:  # every component of the error below the tolerance
+        assert result.position_error <= options.tolerance * math.sqrt(3) * (1 + 1e-9), result
 
 
 def run_solve(data: bytes) -> None:

@@ -287,7 +287,10 @@ class Worker:
             self._start(target.memory_limit)
         assert self._conn is not None and self._process is not None
         start = time.monotonic()
-        self._conn.send((target.name, data, target.memory_limit, self.sanitizer is not None))
+        try:
+            self._conn.send((target.name, data, target.memory_limit, self.sanitizer is not None))
+        except OSError:  # it died between the check above and now
+            return self._death(start)
         if not self._conn.poll(target.time_limit):
             self._kill()
             return Outcome(

@@ -95,6 +95,8 @@ def test_options_and_top_down_arguments_are_checked(solver, arm):
         solver.solve(np.eye(4), seed, IkOptions(timeout=0.0))
     with pytest.raises(ValueError, match="max_attempts must be >= 0"):
         solver.solve(np.eye(4), seed, IkOptions(max_attempts=-2))
+    with pytest.raises(ValueError, match="without any budget"):
+        IkOptions(timeout=float("inf"), max_attempts=0)
     with pytest.raises(ValueError, match="random_seed"):
         IkOptions(random_seed=-1)
     with pytest.raises(ValueError, match=r"yaw_symmetry must be in 1\.\.360"):
@@ -120,3 +122,55 @@ def test_model_problems_raise_cogbaxter_errors(tmp_path):
         )
     with pytest.raises(cogbaxter.CogbaxterError, match="has no link named 'nowhere'"):
         kinematics.baxter_chain("left").link_index("nowhere")
+
+
+def test_a_deeply_nested_urdf_is_an_error_not_a_crash(tmp_path):
+    # 50,000 nested elements (350 KB) overflowed the stack in TinyXML's recursive parser.
+    deep = tmp_path / "deep.urdf"
+    deep.write_text('<robot name="deep">\n' + "<link>" * 50_000)
+    with pytest.raises(
+        cogbaxter.CogbaxterError, match=r"deep.urdf:2:595: malformed XML: elements nested deeper"
+    ):
+        Chain.from_urdf(deep, "a", "b")
+
+
+JOINT = '<joint name="{}" type="fixed"><parent link="{}"/><child link="{}"/></joint>\n'
+LINKS = '<robot name="r">\n<link name="a"/><link name="b"/><link name="c"/>\n'
+
+
+@pytest.mark.parametrize(
+    ("joints", "message"),
+    [
+        ([("ab", "a", "b"), ("bb", "b", "b")], r"x:4:1: joint 'bb' has link 'b' as both"),
+        ([("ab", "a", "b"), ("cb", "c", "b")], r"x:4:1: link 'b' is the child of two joints"),
+        (
+            [("bc", "b", "c"), ("cb", "c", "b")],
+            r"x:4:1: joint 'cb' closes a cycle: link 'b' is its own ancestor \(b -> c -> b\)",
+        ),
+    ],
+    ids=["self-loop", "two-parents", "cycle"],
+)
+def test_joints_that_are_not_a_tree_are_refused(joints, message):
+    # Each of these made the walk from the tip run for ever, holding the GIL.
+    xml = LINKS + "".join(JOINT.format(*j) for j in joints) + "</robot>"
+    with pytest.raises(cogbaxter.CogbaxterError, match=message):
+        Chain.from_urdf_string(xml, "a", "c", "x")
+
+
+def test_only_regular_files_and_real_text_are_read(tmp_path):
+    # /dev/zero never ends and a FIFO blocks: both were read until memory ran out or for ever.
+    with pytest.raises(cogbaxter.CogbaxterError, match="/dev/zero: not a regular file"):
+        Chain.from_urdf("/dev/zero", "a", "b")
+    with pytest.raises(cogbaxter.CogbaxterError, match="not a regular file"):
+        Chain.from_urdf(tmp_path, "a", "b")
+    with pytest.raises(TypeError, match="path: expected a str or a path, got int"):
+        Chain.from_urdf(3, "a", "b")
+    with pytest.raises(TypeError, match="xml: expected a str, got bytes"):
+        Chain.from_urdf_string(b"<robot/>", "a", "b")
+    with pytest.raises(cogbaxter.CogbaxterError, match=r"<string>:2:3: malformed XML: not UTF-8"):
+        Chain.from_urdf_string('<robot name="r">\n  \udc80</robot>', "a", "b")
+
+
+def test_fk_batch_writes_only_into_a_numpy_array(arm):
+    with pytest.raises(TypeError, match="out: expected a float64 numpy array to write into, got"):
+        arm.fk_batch(np.zeros((1, 7)), out=[[[0.0] * 4] * 4])
