@@ -480,23 +480,14 @@ def _json_seed(case: dict[str, Any]) -> bytes:
 _MID = [0.0, -0.55, 0.0, 1.284, 0.0, 0.2616, 0.0]
 _POSE = [[1.0, 0.0, 0.0, 0.6], [0.0, -1.0, 0.0, 0.4], [0.0, 0.0, -1.0, -0.1], [0, 0, 0, 1.0]]
 
+# The same mutated URDFs through both loaders: text, and raw bytes from a file.
+URDF_TARGETS = [
+    Target(f"kinematics.{name}", mutate_urdf, run, (CogbaxterError,), (URDF,), time_limit=10.0)
+    for name, run in (("from_urdf_string", run_urdf_string), ("from_urdf_file", run_urdf_file))
+]
+
 TARGETS = [
-    Target(
-        name="kinematics.from_urdf_string",
-        generate=mutate_urdf,
-        run=run_urdf_string,
-        expected=(CogbaxterError,),
-        seeds=(URDF,),
-        time_limit=10.0,
-    ),
-    Target(
-        name="kinematics.from_urdf_file",
-        generate=mutate_urdf,
-        run=run_urdf_file,
-        expected=(CogbaxterError,),
-        seeds=(URDF,),
-        time_limit=10.0,
-    ),
+    *URDF_TARGETS,
     Target(
         name="kinematics.solve",
         generate=generate_solve,
