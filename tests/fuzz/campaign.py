@@ -85,13 +85,11 @@ def build_sanitized(jobs: int, gtests: bool) -> Any:
         if not os.path.isabs(path):
             sys.exit(f"fuzz: the compiler has no {library}")
         preload.append(Path(path))
-    print(f"fuzz: C++ tests of {SANITIZE_BUILD} under the sanitizers", flush=True)
-    tests = subprocess.run(
-        [_tool("ctest"), "--test-dir", str(SANITIZE_BUILD), "--output-on-failure", "-j", str(jobs)],
-        check=False,
-    )
-    if tests.returncode != 0:
-        print("fuzz: C++ tests FAILED under the sanitizers (see above)", flush=True)
+    if gtests:
+        print(f"fuzz: C++ tests of {SANITIZE_BUILD} under the sanitizers", flush=True)
+        command = [_tool("ctest"), "--test-dir", str(SANITIZE_BUILD), "--output-on-failure"]
+        if subprocess.run([*command, "-j", str(jobs)], check=False).returncode != 0:
+            print("fuzz: C++ tests FAILED under the sanitizers (see above)", flush=True)
     return runner.Sanitizer(core=cores[-1], preload=tuple(preload))
 
 
