@@ -23,14 +23,10 @@ import tempfile
 from importlib import resources
 from pathlib import Path
 
+from tests.fuzz.target import Target
+
 from cogbaxter.cli import main
 from cogbaxter.cli.bench import BENCHMARKS
-
-# The runners import this folder's modules either as a package or from the folder itself.
-if __package__:
-    from .target import Target
-else:
-    from target import Target
 
 PROGRAMS = resources.files("cogbaxter") / "data" / "programs"
 NILSSON = str(PROGRAMS / "nilsson_tower.qlg")

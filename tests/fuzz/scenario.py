@@ -14,14 +14,11 @@ import re
 import tempfile
 from pathlib import Path
 
+from tests.fuzz.target import Target
+
 from cogbaxter import data
 from cogbaxter.errors import CogbaxterError, SourceError
 from cogbaxter.world import BaxterWorld, load_scenario
-
-try:  # imported from the repository's root, or with tests/ on the path (as pytest puts it)
-    from tests.fuzz.target import Target
-except ImportError:
-    from fuzz.target import Target  # type: ignore[no-redef]
 
 SEEDS = tuple(data.scenario_path(name).read_bytes() for name in data.scenario_names())
 

@@ -19,14 +19,11 @@ import re
 from collections.abc import Callable
 from pathlib import Path
 
+from tests.fuzz.target import Target
+
 from cogbaxter import tr
 from cogbaxter.errors import SourceError
 from cogbaxter.tr.terms import QString, Term, make_list
-
-try:
-    from target import Target
-except ImportError:  # imported as tests.fuzz.tr, from the repository's root
-    from tests.fuzz.target import Target
 
 _ROOT = Path(__file__).resolve().parents[2]
 _PROGRAM_FILES = sorted(
