@@ -64,16 +64,26 @@ Args parse(int argc, char** argv) {
     }
     if (i + 1 >= argc) usage("missing value after " + flag);
     const std::string value = argv[++i];
-    if (flag == "--urdf") a.urdf = value;
-    else if (flag == "--base") a.base = value;
-    else if (flag == "--tip") a.tip = value;
-    else if (flag == "--targets") a.targets = value;
-    else if (flag == "--seeds") a.seeds = value;
-    else if (flag == "--samples") a.samples = std::stoi(value);
-    else if (flag == "--seed") a.seed = std::stoull(value);
-    else if (flag == "--timeout") a.timeout = std::stod(value);
-    else if (flag == "--tolerance") a.tolerance = std::stod(value);
-    else usage("unknown option " + flag);
+    if (flag == "--urdf")
+      a.urdf = value;
+    else if (flag == "--base")
+      a.base = value;
+    else if (flag == "--tip")
+      a.tip = value;
+    else if (flag == "--targets")
+      a.targets = value;
+    else if (flag == "--seeds")
+      a.seeds = value;
+    else if (flag == "--samples")
+      a.samples = std::stoi(value);
+    else if (flag == "--seed")
+      a.seed = std::stoull(value);
+    else if (flag == "--timeout")
+      a.timeout = std::stod(value);
+    else if (flag == "--tolerance")
+      a.tolerance = std::stod(value);
+    else
+      usage("unknown option " + flag);
   }
   if (a.urdf.empty()) usage("--urdf is required");
   if (a.targets.empty() != a.seeds.empty()) usage("--targets and --seeds go together");
@@ -101,7 +111,7 @@ struct Stats {
   std::vector<double> times;  // seconds, every run
   int successes = 0;
   double success_time = 0.0;
-  int rejected = 0;  // claimed successes that failed the independent check
+  int rejected = 0;                        // claimed successes that failed the independent check
   long long iterations = 0, attempts = 0;  // cogbaxter's solver only
 
   void add(bool ok, double t) {
@@ -131,10 +141,10 @@ struct Stats {
       << ", \"mean_success\": " << (successes ? success_time / successes : 0.0)
       << ", \"p25\": " << quantile(0.25) << ", \"p50\": " << quantile(0.5)
       << ", \"p75\": " << quantile(0.75) << ", \"p99\": " << quantile(0.99)
-      << ", \"max\": " << sorted.back()
-      << ", \"iterations_mean\": " << static_cast<double>(iterations) / static_cast<double>(times.size())
-      << ", \"attempts_mean\": " << static_cast<double>(attempts) / static_cast<double>(times.size())
-      << "}";
+      << ", \"max\": " << sorted.back() << ", \"iterations_mean\": "
+      << static_cast<double>(iterations) / static_cast<double>(times.size())
+      << ", \"attempts_mean\": "
+      << static_cast<double>(attempts) / static_cast<double>(times.size()) << "}";
     return s.str();
   }
 };
@@ -211,7 +221,8 @@ int main(int argc, char** argv) {
       usage("--targets must hold N x 16 and --seeds N x num_joints float64 values");
     }
     for (std::size_t i = 0; i < poses.size() / 16; ++i) {
-      Eigen::Matrix4d M = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&poses[16 * i]);
+      Eigen::Matrix4d M =
+          Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(&poses[16 * i]);
       targets.emplace_back(M);
       seeds.push_back(Eigen::Map<const Eigen::VectorXd>(&seed_values[n * i], n));
     }
@@ -246,8 +257,8 @@ int main(int argc, char** argv) {
       }
       if (!ok && args.targets.empty()) {  // protocol targets are reachable by construction
         std::cerr << "ik_bench: cogbaxter failed on target " << i << ": "
-                  << kin::to_string(r.status) << " after " << r.attempts << " attempts, "
-                  << t * 1e3 << " ms: " << r.message << "\n";
+                  << kin::to_string(r.status) << " after " << r.attempts << " attempts, " << t * 1e3
+                  << " ms: " << r.message << "\n";
       }
       ours.add(ok, t);
       ours.iterations += r.iterations;
@@ -283,16 +294,36 @@ int main(int argc, char** argv) {
   KDL::Frame frame;
   KDL::Jacobian kjac(n);
   kin::Jacobian jac(6, n);
-  const double fk_kdl = per_call([&](int i) { kdl_fk.JntToCart(kqs[i], frame); sink += frame.p(0); }, count);
-  const double fk_ours = per_call([&](int i) { sink += chain->forward_kinematics(qs[i]).translation()(0); }, count);
-  const double jac_kdl = per_call([&](int i) { kdl_jac.JntToJac(kqs[i], kjac); sink += kjac(0, 0); }, count);
-  const double jac_ours = per_call([&](int i) { sink += chain->pose_and_jacobian(qs[i], jac).translation()(0) + jac(0, 0); }, count);
+  const double fk_kdl = per_call(
+      [&](int i) {
+        kdl_fk.JntToCart(kqs[i], frame);
+        sink += frame.p(0);
+      },
+      count);
+  const double fk_ours =
+      per_call([&](int i) { sink += chain->forward_kinematics(qs[i]).translation()(0); }, count);
+  const double jac_kdl = per_call(
+      [&](int i) {
+        kdl_jac.JntToJac(kqs[i], kjac);
+        sink += kjac(0, 0);
+      },
+      count);
+  const double jac_ours = per_call(
+      [&](int i) { sink += chain->pose_and_jacobian(qs[i], jac).translation()(0) + jac(0, 0); },
+      count);
   std::vector<double> flat(qs.size() * n), out(qs.size() * 16);
   for (std::size_t i = 0; i < qs.size(); ++i) Eigen::Map<Eigen::VectorXd>(&flat[i * n], n) = qs[i];
-  const double fk_batch = per_call([&](int) { chain->forward_kinematics_batch(flat.data(), qs.size(), out.data()); sink += out[3]; }, 1) / count;
+  const double fk_batch = per_call(
+                              [&](int) {
+                                chain->forward_kinematics_batch(flat.data(), qs.size(), out.data());
+                                sink += out[3];
+                              },
+                              1) /
+                          count;
 
   std::printf(
-      "{\"chain\": \"%s -> %s\", \"joints\": %d, \"targets\": %zu, \"timeout\": %g, \"tolerance\": %g,\n"
+      "{\"chain\": \"%s -> %s\", \"joints\": %d, \"targets\": %zu, \"timeout\": %g, \"tolerance\": "
+      "%g,\n"
       " \"ours\": %s,\n \"kdl\": %s,\n \"ours_faster_fraction\": %.6f,\n"
       " \"fk_per_call\": {\"ours\": %.4e, \"kdl\": %.4e, \"ours_batch\": %.4e},\n"
       " \"jacobian_per_call\": {\"ours\": %.4e, \"kdl\": %.4e}, \"sink\": %g}\n",

@@ -43,7 +43,8 @@ PYBIND11_MODULE(_core, m) {
 
   register_kinematics(m.def_submodule("kinematics", "Chains of a URDF: FK, Jacobian, IK."));
   register_spatial(m.def_submodule("spatial", "The Bullet scene of the blocks world."));
-  py::module_ vision = m.def_submodule("vision", "Camera model, box-scene renderer, block detector.");
+  py::module_ vision =
+      m.def_submodule("vision", "Camera model, box-scene renderer, block detector.");
   register_vision(vision);
 
   m.def("build_info", &build_info,

@@ -10,8 +10,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdint>
 #include <cstddef>
+#include <cstdint>
 #include <initializer_list>
 #include <stdexcept>
 #include <string>
@@ -49,8 +49,8 @@ py::array_t<T, py::array::c_style> as_array(py::handle obj, const char* name) {
     }
     if (!(array.flags() & py::array::c_style)) {
       throw py::value_error(std::string(name) +
-                            ": array must be C-contiguous (pass numpy.ascontiguousarray(" +
-                            name + "))");
+                            ": array must be C-contiguous (pass numpy.ascontiguousarray(" + name +
+                            "))");
     }
     return py::reinterpret_borrow<py::array_t<T, py::array::c_style>>(obj);
   }
@@ -66,8 +66,7 @@ py::array_t<T, py::array::c_style> as_array(py::handle obj, const char* name) {
 /// Requires `array` to have exactly `shape`, where kAny matches any extent.
 /// @throws py::value_error naming the argument, the expected and the actual shape.
 template <typename Array>
-void require_shape(const Array& array, std::initializer_list<py::ssize_t> shape,
-                   const char* name) {
+void require_shape(const Array& array, std::initializer_list<py::ssize_t> shape, const char* name) {
   bool ok = static_cast<std::size_t>(array.ndim()) == shape.size();
   std::size_t axis = 0;
   for (auto it = shape.begin(); ok && it != shape.end(); ++it, ++axis) {
@@ -96,7 +95,7 @@ void require_finite(const py::array_t<T, py::array::c_style>& array, const char*
 /// as_array + require_shape + require_finite for floating-point inputs, the common case.
 template <typename T = double>
 py::array_t<T, py::array::c_style> checked_array(py::handle obj, const char* name,
-                                                  std::initializer_list<py::ssize_t> shape) {
+                                                 std::initializer_list<py::ssize_t> shape) {
   auto array = as_array<T>(obj, name);
   require_shape(array, shape, name);
   if constexpr (std::is_floating_point_v<T>) require_finite(array, name);
@@ -113,8 +112,8 @@ inline int require_image(const py::array_t<std::uint8_t, py::array::c_style>& ar
   const int ndim = static_cast<int>(array.ndim());
   const int channels = ndim == 3 ? static_cast<int>(array.shape(2)) : 1;
   const bool channels_ok = std::find(allowed.begin(), allowed.end(), channels) != allowed.end();
-  const bool ok = (ndim == 2 || ndim == 3) && array.shape(0) == height &&
-                  array.shape(1) == width && channels_ok;
+  const bool ok = (ndim == 2 || ndim == 3) && array.shape(0) == height && array.shape(1) == width &&
+                  channels_ok;
   if (!ok) {
     std::string expected;
     for (int c : allowed) {

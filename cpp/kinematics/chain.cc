@@ -27,8 +27,7 @@ void store(const Eigen::Matrix3d& R, const Eigen::Vector3d& p, double* X) {
 
 }  // namespace
 
-std::shared_ptr<const Chain> Chain::from_urdf_file(const std::string& path,
-                                                   const std::string& base,
+std::shared_ptr<const Chain> Chain::from_urdf_file(const std::string& path, const std::string& base,
                                                    const std::string& tip) {
   return std::make_shared<const Chain>(chain_from_urdf_file(path, base, tip));
 }
@@ -73,8 +72,8 @@ Chain::Chain(ChainDescription description)
 
     // B turns z onto the joint axis, so that Rot(axis, q) = B Rz(q) B^T (likewise for a
     // translation); B^T is folded into the next joint's fixed transform.
-    const Eigen::Matrix3d B = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), link.axis)
-                                  .toRotationMatrix();
+    const Eigen::Matrix3d B =
+        Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), link.axis).toRotationMatrix();
     JointStep step;
     step.R_pre = B_last.transpose() * X_pending.linear() * B;
     step.p_pre = B_last.transpose() * X_pending.translation();
@@ -131,8 +130,8 @@ int Chain::link_index(const std::string& link) const {
 Eigen::VectorXd Chain::mid_configuration() const {
   Eigen::VectorXd q(num_joints());
   for (int j = 0; j < num_joints(); ++j) {
-    q(j) = std::isfinite(lower_(j)) && std::isfinite(upper_(j)) ? 0.5 * (lower_(j) + upper_(j))
-                                                                 : 0.0;
+    q(j) =
+        std::isfinite(lower_(j)) && std::isfinite(upper_(j)) ? 0.5 * (lower_(j) + upper_(j)) : 0.0;
   }
   return q;
 }

@@ -5,8 +5,8 @@
 // A Chain is immutable once built, so any number of threads may share one; the IK solver's
 // mutable state lives apart, in an IkSolver (ik.h). The kinematics are evaluated by a compact
 // form of the chain compiled at construction (fixed joints folded into the next movable one,
-// every joint axis turned to z), several times faster than KDL's recursive solvers; to_kdl() gives the same chain for KDL's solvers, which
-// the tests use as the reference.
+// every joint axis turned to z), several times faster than KDL's recursive solvers; to_kdl() gives
+// the same chain for KDL's solvers, which the tests use as the reference.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -119,7 +119,7 @@ class Chain {
   std::vector<std::string> joint_names_, link_names_;
   std::vector<bool> is_angle_;
   Eigen::VectorXd lower_, upper_, velocity_, effort_;
-  std::vector<JointStep> joint_steps_;  // one per movable joint
+  std::vector<JointStep> joint_steps_;                            // one per movable joint
   Eigen::Matrix3d R_LastJointTip_ = Eigen::Matrix3d::Identity();  // from the last turned frame
   Eigen::Vector3d p_LastJointTip_ = Eigen::Vector3d::Zero();
   std::vector<LinkStep> link_steps_;  // one per link

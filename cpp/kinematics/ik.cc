@@ -282,8 +282,8 @@ IkSolver::Attempt IkSolver::run_attempt(Mode mode, const Eigen::Isometry3d& X_Ba
       case Mode::smooth: {
         for (int j = 0; j < n; ++j) {
           const double lo = chain.lower()(j), hi = chain.upper()(j);
-          scale_(j) = std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (hi - lo) * std::cos(theta_(j))
-                                                              : 1.0;
+          scale_(j) =
+              std::isfinite(lo) && std::isfinite(hi) ? 0.5 * (hi - lo) * std::cos(theta_(j)) : 1.0;
         }
         J_step_.noalias() = J_ * scale_.asDiagonal();
         A_.noalias() = J_step_.lazyProduct(J_step_.transpose());
@@ -373,9 +373,9 @@ IkResult IkSolver::search(const Eigen::Isometry3d& X_BaseTarget, const Eigen::Ve
   }
 
   if (free_reached) {
-    return finish(IkStatus::joint_limits, best_q_,
-                  "the pose is attained only outside the joint limits" +
-                      joint_report(chain, free_q_));
+    return finish(
+        IkStatus::joint_limits, best_q_,
+        "the pose is attained only outside the joint limits" + joint_report(chain, free_q_));
   }
   if (free_far >= kUnreachableAfter && free_far == free_attempts) {
     std::ostringstream s;
@@ -396,7 +396,8 @@ void check_pose(const Eigen::Isometry3d& X, const char* name) {
     throw std::invalid_argument(std::string(name) + ": pose is not finite");
   }
   const Eigen::Matrix3d R = X.linear();
-  const double orthogonality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double orthogonality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthogonality > 1e-6 || R.determinant() < 0.0) {
     std::ostringstream s;
     s << name << ": rotation part is not a rotation matrix (|R^T R - I| = " << orthogonality

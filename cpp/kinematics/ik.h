@@ -26,7 +26,7 @@
 namespace cogbaxter::kinematics {
 
 enum class IkStatus {
-  success,       ///< q attains the target within the tolerance and respects the limits
+  success,  ///< q attains the target within the tolerance and respects the limits
   /// the target is beyond the chain's reach, or several limit-free attempts from random
   /// configurations all stalled away from it: no configuration attains it, even ignoring the
   /// joint limits (a verdict from the search, not a proof, unless beyond the reach)
@@ -97,8 +97,8 @@ class IkSolver {
   ///   taken as the limit).
   /// @throws std::invalid_argument for a seed of the wrong size, outside the limits or not
   ///   finite, a target that is not a finite rigid transform, or bad options.
-  IkResult solve(const Eigen::Isometry3d& X_BaseTarget, const Eigen::Ref<const Eigen::VectorXd>& seed,
-                 const IkOptions& options = {});
+  IkResult solve(const Eigen::Isometry3d& X_BaseTarget,
+                 const Eigen::Ref<const Eigen::VectorXd>& seed, const IkOptions& options = {});
 
   /// Top-down grasp: the tip at `p_BaseTip` with its z axis pointing straight down (-z of the
   /// base) and its x axis at angle `yaw` from the base x axis about the base z axis (so the

@@ -42,7 +42,8 @@ py::array_t<double> pose_array(const Eigen::Isometry3d& X) {
 
 Eigen::Isometry3d pose_from(py::handle obj, const char* name) {
   const auto a = np::checked_array<double>(obj, name, {4, 4});
-  const Eigen::Matrix4d M = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(a.data());
+  const Eigen::Matrix4d M =
+      Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(a.data());
   if ((M.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9) {
     throw py::value_error(std::string(name) + ": last row must be [0, 0, 0, 1]");
   }
@@ -60,7 +61,8 @@ py::array_t<double> vector_array(const Eigen::VectorXd& v) {
 }  // namespace
 
 void register_kinematics(py::module_ m) {
-  py::class_<Chain, ChainPtr>(m, "Chain", "A serial chain of a URDF (see cogbaxter.kinematics.Chain).")
+  py::class_<Chain, ChainPtr>(m, "Chain",
+                              "A serial chain of a URDF (see cogbaxter.kinematics.Chain).")
       .def_static(
           "from_urdf_file",
           [](const std::string& path, const std::string& base, const std::string& tip) {
@@ -87,8 +89,7 @@ void register_kinematics(py::module_ m) {
       .def_property_readonly("effort_limits",
                              [](const Chain& c) { return vector_array(c.effort_limits()); })
       .def_property_readonly("reach", &Chain::reach)
-      .def("mid_configuration",
-           [](const Chain& c) { return vector_array(c.mid_configuration()); })
+      .def("mid_configuration", [](const Chain& c) { return vector_array(c.mid_configuration()); })
       .def("link_index", &Chain::link_index, py::arg("link"))
       .def(
           "fk",
@@ -104,7 +105,8 @@ void register_kinematics(py::module_ m) {
             const py::ssize_t count = a.shape(0);
             py::array_t<double, py::array::c_style> result;
             if (out.is_none()) {
-              result = py::array_t<double, py::array::c_style>({count, py::ssize_t{4}, py::ssize_t{4}});
+              result =
+                  py::array_t<double, py::array::c_style>({count, py::ssize_t{4}, py::ssize_t{4}});
             } else {
               // A list would be converted to a temporary array, and the caller's buffer left
               // unwritten.
@@ -176,7 +178,8 @@ void register_kinematics(py::module_ m) {
   py::class_<IkResult>(m, "IkResult")
       .def_readonly("status", &IkResult::status)
       .def_property_readonly("q", [](const IkResult& r) { return vector_array(r.q); })
-      .def_property_readonly("X_BaseTarget", [](const IkResult& r) { return pose_array(r.X_BaseTarget); })
+      .def_property_readonly("X_BaseTarget",
+                             [](const IkResult& r) { return pose_array(r.X_BaseTarget); })
       .def_readonly("position_error", &IkResult::position_error)
       .def_readonly("rotation_error", &IkResult::rotation_error)
       .def_readonly("attempts", &IkResult::attempts)
@@ -216,7 +219,8 @@ void register_kinematics(py::module_ m) {
           [](py::handle position, double yaw) {
             const auto p = np::checked_array<double>(position, "position", {3});
             if (!std::isfinite(yaw)) throw py::value_error("yaw: not finite");
-            return pose_array(IkSolver::top_down_pose(Eigen::Vector3d(p.data()[0], p.data()[1], p.data()[2]), yaw));
+            return pose_array(IkSolver::top_down_pose(
+                Eigen::Vector3d(p.data()[0], p.data()[1], p.data()[2]), yaw));
           },
           py::arg("position"), py::arg("yaw"));
 }

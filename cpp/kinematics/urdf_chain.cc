@@ -232,8 +232,8 @@ ChainDescription chain_from_urdf_string(const std::string& xml, const std::strin
   const auto require_link = [&](const std::string& name, const char* role) {
     urdf::LinkConstSharedPtr link = model->getLink(name);
     if (!link) {
-      throw Error(source + ": no link named '" + name + "' (the " + role + " of the chain) in robot '" +
-                  model->getName() + "'");
+      throw Error(source + ": no link named '" + name + "' (the " + role +
+                  " of the chain) in robot '" + model->getName() + "'");
     }
     return link;
   };
@@ -264,10 +264,9 @@ KDL::Chain to_kdl_chain(const ChainDescription& chain) {
   for (const ChainLink& link : chain.links) {
     const Eigen::Matrix3d& R = link.X_ParentJoint.linear();
     const Eigen::Vector3d& p = link.X_ParentJoint.translation();
-    const KDL::Frame X_ParentJoint(
-        KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1),
-                      R(2, 2)),
-        KDL::Vector(p.x(), p.y(), p.z()));
+    const KDL::Frame X_ParentJoint(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1),
+                                                 R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+                                   KDL::Vector(p.x(), p.y(), p.z()));
     // KDL expresses a joint in the parent frame: origin at the joint frame's origin and the
     // axis rotated into the parent frame; the segment's tip frame is then the joint frame.
     const Eigen::Vector3d axis_parent = R * link.axis;

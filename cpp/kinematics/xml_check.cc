@@ -85,7 +85,8 @@ class Scanner {
         end_tag();
       } else if (at_ignoring_case("<?xml")) {
         // TinyXML takes every "<?xml..." for the declaration, whatever follows.
-        if (is_name_char(peek(5))) fail(i_, "processing instruction names starting 'xml' are reserved");
+        if (is_name_char(peek(5)))
+          fail(i_, "processing instruction names starting 'xml' are reserved");
         if (!first) fail(i_, "the XML declaration must come first in the file");
         declaration();
       } else if (at("<!--")) {
@@ -117,9 +118,7 @@ class Scanner {
     throw Error(source_ + ":" + text_position(xml_, offset) + ": malformed XML: " + what);
   }
 
-  char peek(std::size_t ahead) const {
-    return i_ + ahead < xml_.size() ? xml_[i_ + ahead] : '\0';
-  }
+  char peek(std::size_t ahead) const { return i_ + ahead < xml_.size() ? xml_[i_ + ahead] : '\0'; }
 
   bool at(std::string_view s) const { return xml_.compare(i_, s.size(), s) == 0; }
 
@@ -220,8 +219,7 @@ class Scanner {
   void start_tag() {
     const std::size_t start = i_;
     if (open_.empty() && root_seen_) {
-      fail(start, "a second root element (the first starts at " +
-                      text_position(xml_, root_) + ")");
+      fail(start, "a second root element (the first starts at " + text_position(xml_, root_) + ")");
     }
     if (static_cast<int>(open_.size()) >= limits_.max_depth) {
       fail(start, "elements nested deeper than " + std::to_string(limits_.max_depth));

@@ -23,13 +23,13 @@ struct XmlLimits {
   int max_attributes = 256;
 };
 
-/// Checks that `xml` is at most `limits.max_bytes` long, UTF-8 without NUL characters and is well-formed XML in the subset
-/// URDFs use: an optional XML declaration (version, encoding, standalone), comments,
-/// processing instructions, <!DOCTYPE ...> without an internal subset, CDATA sections, and
-/// elements whose attribute values are quoted, whose end tags match their start tags and
-/// whose character references (&#...;) are well formed, nested at most `limits.max_depth`
-/// deep under a single root, with nothing but white space, comments and processing
-/// instructions outside the root.
+/// Checks that `xml` is at most `limits.max_bytes` long, UTF-8 without NUL characters and is
+/// well-formed XML in the subset URDFs use: an optional XML declaration (version, encoding,
+/// standalone), comments, processing instructions, <!DOCTYPE ...> without an internal subset, CDATA
+/// sections, and elements whose attribute values are quoted, whose end tags match their start tags
+/// and whose character references (&#...;) are well formed, nested at most `limits.max_depth` deep
+/// under a single root, with nothing but white space, comments and processing instructions outside
+/// the root.
 /// @throws cogbaxter::Error "<source>:<line>:<column>: malformed XML: <what>", the position
 ///   (1-based, columns in characters) being where the problem starts.
 void check_xml(std::string_view xml, const std::string& source, const XmlLimits& limits = {});

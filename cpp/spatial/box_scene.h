@@ -27,12 +27,12 @@ using Glyphs = std::array<std::int32_t, cogbaxter::kFacesPerBox>;
 /// A snapshot of every body as boxes. Immutable once made; rows follow the scene's body
 /// order (the order bodies were added).
 struct BoxScene {
-  std::vector<std::string> ids;     ///< N body ids
-  std::vector<double> pose;         ///< N x 16, X_WorldBox row-major
-  std::vector<double> size;         ///< N x 3, full edge lengths (m)
-  std::vector<std::uint8_t> color;  ///< N x 3
-  std::vector<std::int32_t> glyphs; ///< N x 6
-  std::vector<std::int32_t> kind;   ///< N, BodyKind values
+  std::vector<std::string> ids;      ///< N body ids
+  std::vector<double> pose;          ///< N x 16, X_WorldBox row-major
+  std::vector<double> size;          ///< N x 3, full edge lengths (m)
+  std::vector<std::uint8_t> color;   ///< N x 3
+  std::vector<std::int32_t> glyphs;  ///< N x 6
+  std::vector<std::int32_t> kind;    ///< N, BodyKind values
 
   std::size_t rows() const { return ids.size(); }
 };

@@ -18,8 +18,8 @@ namespace cogbaxter::spatial {
 
 Eigen::Isometry3d GripperSpec::X_GripperFinger(int side, double travel) const {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(0, side * (gap(travel) + finger_size.y()) / 2,
-                                    -finger_size.z() / 2);
+  X.translation() =
+      Eigen::Vector3d(0, side * (gap(travel) + finger_size.y()) / 2, -finger_size.z() / 2);
   return X;
 }
 
@@ -55,8 +55,8 @@ void Scene::Impl::grasp(Gripper& gripper, Body& block) {
   btRigidBody& rb = *block.body;
   const btTransform X_GripperBlock =
       gripper.body->getWorldTransform().inverse() * rb.getWorldTransform();
-  gripper.grip = std::make_unique<btFixedConstraint>(rb, *gripper.body,
-                                                     btTransform::getIdentity(), X_GripperBlock);
+  gripper.grip = std::make_unique<btFixedConstraint>(rb, *gripper.body, btTransform::getIdentity(),
+                                                     X_GripperBlock);
   // Beyond what the fingers' friction can hold the block slips: the constraint breaks and is
   // made again at the slipped pose while both fingers still press on the block.
   gripper.grip->setBreakingImpulseThreshold(
@@ -72,10 +72,10 @@ void Scene::Impl::set_finger_travel(Gripper& gripper, double travel) {
   if (travel == gripper.travel) return;
   gripper.travel = travel;
   const GripperSpec& spec = gripper.spec;
-  gripper.shape->updateChildTransform(detail::kLFinger,
-                                      to_bullet(spec.X_GripperFinger(+1, travel)), false);
-  gripper.shape->updateChildTransform(detail::kRFinger,
-                                      to_bullet(spec.X_GripperFinger(-1, travel)), true);
+  gripper.shape->updateChildTransform(detail::kLFinger, to_bullet(spec.X_GripperFinger(+1, travel)),
+                                      false);
+  gripper.shape->updateChildTransform(detail::kRFinger, to_bullet(spec.X_GripperFinger(-1, travel)),
+                                      true);
 }
 
 void Scene::Impl::gripper_before_substep(Gripper& gripper, double s) {
@@ -114,10 +114,9 @@ void Scene::Impl::scan_gripper_contacts(std::vector<GripperContacts>& out) const
         const double to_gripper = owns_a ? 1.0 : -1.0;
         for (int p = 0; p < points; ++p) {
           const btManifoldPoint& point = manifold->getContactPoint(p);
-          const btVector3 impulse =
-              point.m_normalWorldOnB * point.m_appliedImpulse +
-              point.m_lateralFrictionDir1 * point.m_appliedImpulseLateral1 +
-              point.m_lateralFrictionDir2 * point.m_appliedImpulseLateral2;
+          const btVector3 impulse = point.m_normalWorldOnB * point.m_appliedImpulse +
+                                    point.m_lateralFrictionDir1 * point.m_appliedImpulseLateral1 +
+                                    point.m_lateralFrictionDir2 * point.m_appliedImpulseLateral2;
           out[i].force += to_gripper * from_bullet(impulse) / dt;
         }
       }
@@ -200,7 +199,8 @@ void Scene::add_gripper(const std::string& arm, const Eigen::Matrix4d& X_WorldGr
                                               spec.X_GripperFinger(-1, spec.max_travel)};
   gripper->shape = std::make_unique<btCompoundShape>();
   for (int i = 0; i < 3; ++i) {
-    gripper->part_shapes[i] = std::make_unique<btBoxShape>(to_bullet(Eigen::Vector3d(sizes[i] / 2)));
+    gripper->part_shapes[i] =
+        std::make_unique<btBoxShape>(to_bullet(Eigen::Vector3d(sizes[i] / 2)));
     gripper->shape->addChildShape(to_bullet(X_GripperPart[i]), gripper->part_shapes[i].get());
   }
   std::unique_ptr<Body> parts[3];
@@ -274,8 +274,8 @@ void Scene::set_gripper_pose(const std::string& arm, const Eigen::Matrix4d& X_Wo
   impl_->teleport(*gripper.body, X);
   if (gripper.held) {
     // The held block goes with the hand, where the grip holds it.
-    impl_->teleport(*gripper.held->body,
-                    from_bullet(gripper.body->getWorldTransform() * gripper.grip->getFrameOffsetB()));
+    impl_->teleport(*gripper.held->body, from_bullet(gripper.body->getWorldTransform() *
+                                                     gripper.grip->getFrameOffsetB()));
   }
 }
 

@@ -31,16 +31,16 @@ namespace cogbaxter::spatial {
 
 /// The gripper's fixed parameters: geometry, actuation and the compliance of its mount.
 struct GripperSpec {
-  double max_travel = 0.020833;                        ///< each finger's stroke (m)
-  double closed_gap = 0.030;                           ///< inner-face gap at zero travel (m)
-  Eigen::Vector3d finger_size{0.020, 0.010, 0.060};    ///< x width, y thickness, z length (m)
-  Eigen::Vector3d palm_size{0.050, 0.110, 0.030};      ///< palm box edges (m)
-  double finger_speed = 0.1;   ///< speed of each finger (m/s): a full stroke in ~0.2 s
+  double max_travel = 0.020833;                      ///< each finger's stroke (m)
+  double closed_gap = 0.030;                         ///< inner-face gap at zero travel (m)
+  Eigen::Vector3d finger_size{0.020, 0.010, 0.060};  ///< x width, y thickness, z length (m)
+  Eigen::Vector3d palm_size{0.050, 0.110, 0.030};    ///< palm box edges (m)
+  double finger_speed = 0.1;  ///< speed of each finger (m/s): a full stroke in ~0.2 s
   /// Largest force (N) the grip transmits before the held block slips in the fingers: the
   /// fingers' squeeze times their friction, about 2 x 30 N x 0.7 for Baxter's gripper.
   double grip_force_limit = 40.0;
   double finger_friction = 1.0;  ///< Bullet friction coefficient of the finger pads
-  double mass = 1.0;  ///< kg moving with the fingers on the mount (gripper and wrist)
+  double mass = 1.0;             ///< kg moving with the fingers on the mount (gripper and wrist)
   /// Stiffness (N/m) of the mount along each axis: 3 N per mm of deflection. The mount does
   /// not rotate.
   double mount_stiffness = 3000.0;
@@ -73,10 +73,10 @@ enum class GripperState : std::int32_t {
 /// A gripper's sensor reading after the last step.
 struct GripperReading {
   GripperState state = GripperState::kOpen;
-  std::string held;             ///< id of the block held, empty unless state is kHolding
-  bool closing = false;         ///< the current command: true = close, false = open
-  double travel = 0;            ///< each finger's travel (m), 0 = closed
-  double gap = 0;               ///< inner-face gap between the fingers (m)
+  std::string held;      ///< id of the block held, empty unless state is kHolding
+  bool closing = false;  ///< the current command: true = close, false = open
+  double travel = 0;     ///< each finger's travel (m), 0 = closed
+  double gap = 0;        ///< inner-face gap between the fingers (m)
   /// Net contact force (N, world frame) on the fingers, the palm and the held block from
   /// everything else, averaged over the substeps of the last step() call. The squeeze on the
   /// held block is internal to the grip and gravity is not a contact, so a block carried in

@@ -19,7 +19,8 @@ Eigen::Isometry3d checked_pose(const Eigen::Matrix4d& X, const char* name) {
     throw std::invalid_argument(std::string(name) + ": last row of a pose must be (0, 0, 0, 1)");
   }
   const Eigen::Matrix3d R = X.topLeftCorner<3, 3>();
-  const double orthonormality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double orthonormality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthonormality > 1e-6) {
     throw std::invalid_argument(std::string(name) +
                                 ": rotation block is not orthonormal (max |R^T R - I| = " +

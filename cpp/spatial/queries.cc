@@ -32,8 +32,7 @@ bool contains(const btCollisionShape& shape, const btTransform& X_WorldShape,
   switch (shape.getShapeType()) {
     case BOX_SHAPE_PROXYTYPE: {
       const btVector3 half = static_cast<const btBoxShape&>(shape).getHalfExtentsWithMargin();
-      return std::abs(p.x()) < half.x() && std::abs(p.y()) < half.y() &&
-             std::abs(p.z()) < half.z();
+      return std::abs(p.x()) < half.x() && std::abs(p.y()) < half.y() && std::abs(p.z()) < half.z();
     }
     case CYLINDER_SHAPE_PROXYTYPE: {
       const btVector3 half = static_cast<const btCylinderShape&>(shape).getHalfExtentsWithMargin();
@@ -49,8 +48,7 @@ bool contains(const btCollisionShape& shape, const btTransform& X_WorldShape,
       }
       return false;
     }
-    default:
-      return false;
+    default: return false;
   }
 }
 
@@ -91,8 +89,8 @@ std::optional<Entry> enter_box(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 }
 
 // Entry into the cylinder x^2 + y^2 <= r^2, |z| <= h of a segment p + t d, t in [0, 1].
-std::optional<Entry> enter_cylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& d,
-                                    double r, double h) {
+std::optional<Entry> enter_cylinder(const Eigen::Vector3d& p, const Eigen::Vector3d& d, double r,
+                                    double h) {
   double enter = 0.0, leave = 1.0;
   bool from_side = false, from_cap = false;
   const double a = d.x() * d.x() + d.y() * d.y();
@@ -180,8 +178,7 @@ bool enter_shape(const btCollisionShape& shape, const btTransform& X_WorldShape,
       if (entry) normal_World = entry->normal_Shape;
       return true;
     }
-    default:
-      return false;
+    default: return false;
   }
   if (entry) normal_World = R_WorldShape * entry->normal_Shape;
   return true;
@@ -222,7 +219,8 @@ struct ClosestHitIgnoring : btCollisionWorld::ClosestRayResultCallback {
     return false;
   }
 
-  btScalar addSingleResult(btCollisionWorld::LocalRayResult& result, bool normal_in_world) override {
+  btScalar addSingleResult(btCollisionWorld::LocalRayResult& result,
+                           bool normal_in_world) override {
     child = result.m_localShapeInfo ? result.m_localShapeInfo->m_triangleIndex : -1;
     return ClosestRayResultCallback::addSingleResult(result, normal_in_world);
   }
@@ -238,8 +236,7 @@ struct ClosestHitIgnoring : btCollisionWorld::ClosestRayResultCallback {
 };
 
 RayHit cast(const btDiscreteDynamicsWorld& world, const Eigen::Vector3d& p_WorldFrom,
-            const Eigen::Vector3d& p_WorldTo,
-            const std::vector<const btCollisionObject*>& ignore) {
+            const Eigen::Vector3d& p_WorldTo, const std::vector<const btCollisionObject*>& ignore) {
   const btVector3 from = to_bullet(p_WorldFrom);
   const btVector3 to = to_bullet(p_WorldTo);
   ClosestHitIgnoring callback(from, to, ignore, p_WorldFrom, p_WorldTo);

@@ -62,7 +62,6 @@ std::int32_t single_code_point(const std::string& text) {
   return code <= 0x10FFFF ? code : 0;
 }
 
-
 bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return a.matrix() == b.matrix();
 }
@@ -124,8 +123,8 @@ Body& Scene::Impl::find(const std::string& id) const {
     }
     known += (listed++ ? ", " : "") + body->id;
   }
-  throw Error("spatial scene: no body named '" + id + "' (bodies: " +
-              (known.empty() ? "none" : known) + ")");
+  throw Error("spatial scene: no body named '" + id +
+              "' (bodies: " + (known.empty() ? "none" : known) + ")");
 }
 
 Body& Scene::Impl::find(const std::string& id, Role role) const {
@@ -143,8 +142,8 @@ Gripper& Scene::Impl::find_gripper(const std::string& arm) const {
   }
   std::string known;
   for (const auto& gripper : grippers) known += (known.empty() ? "" : ", ") + gripper->arm;
-  throw Error("spatial scene: no gripper on arm '" + arm + "' (grippers: " +
-              (known.empty() ? "none" : known) + ")");
+  throw Error("spatial scene: no gripper on arm '" + arm +
+              "' (grippers: " + (known.empty() ? "none" : known) + ")");
 }
 
 void Scene::Impl::require_free(const std::string& id) const {
@@ -269,8 +268,8 @@ void Scene::Impl::erase(Body& body) {
   robot_bodies.erase(std::remove(robot_bodies.begin(), robot_bodies.end(), &body),
                      robot_bodies.end());
   by_id.erase(body.id);
-  bodies.erase(std::find_if(bodies.begin(), bodies.end(),
-                            [&](const auto& b) { return b.get() == &body; }));
+  bodies.erase(
+      std::find_if(bodies.begin(), bodies.end(), [&](const auto& b) { return b.get() == &body; }));
 }
 
 // ---- stepping -----------------------------------------------------------------------------
@@ -419,8 +418,7 @@ void Scene::add_robot_body(const std::string& id, const Eigen::Matrix4d& X_World
 
 void Scene::set_robot_body_poses(
     const std::vector<std::string>& ids,
-    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 16, Eigen::RowMajor>>&
-        X_WorldBody,
+    const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 16, Eigen::RowMajor>>& X_WorldBody,
     bool teleport) {
   std::lock_guard lock(impl_->mutex);
   if (static_cast<Eigen::Index>(ids.size()) != X_WorldBody.rows()) {

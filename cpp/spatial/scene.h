@@ -46,7 +46,7 @@ struct SceneConfig {
   /// Two friction directions per contact with direction caching: what keeps tall towers
   /// standing. False gives Bullet's default solver mode (the benchmarks' baseline).
   bool stacking_solver = true;
-  bool sleeping = true;                ///< let settled blocks sleep until something touches them
+  bool sleeping = true;                 ///< let settled blocks sleep until something touches them
   double sleep_linear_velocity = 0.02;  ///< m/s below which a block may fall asleep (2 s rule)
   double sleep_angular_velocity = 0.2;  ///< rad/s below which a block may fall asleep
   double gravity = 9.81;                ///< m/s^2 along -z of W
@@ -64,9 +64,9 @@ struct SceneConfig {
 
 /// A dynamic block: a cube.
 struct BlockSpec {
-  double size = 0.05;      ///< edge length (m)
-  double mass = 0.1;       ///< kg
-  double friction = 0.6;   ///< Bullet friction coefficient (pairs multiply: 0.36 block on block)
+  double size = 0.05;     ///< edge length (m)
+  double mass = 0.1;      ///< kg
+  double friction = 0.6;  ///< Bullet friction coefficient (pairs multiply: 0.36 block on block)
   Rgb color{214, 178, 122};
   /// Symbols printed on the faces; by default the block's id on all six faces when the id is
   /// a single character, blank otherwise.
@@ -118,23 +118,23 @@ struct Support {
 struct RayHit {
   bool hit = false;
   std::string id;
-  Eigen::Vector3d p_World = Eigen::Vector3d::Zero();   ///< where the ray meets the surface
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();    ///< surface normal there
-  double distance = 0;                                 ///< from the ray's start (m)
+  Eigen::Vector3d p_World = Eigen::Vector3d::Zero();  ///< where the ray meets the surface
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();   ///< surface normal there
+  double distance = 0;                                ///< from the ray's start (m)
 };
 
 /// Whether a camera sees a point.
 enum class ViewStatus : std::int32_t {
-  kVisible = 0,    ///< projects onto the image and nothing lies between
-  kOutside = 1,    ///< behind the camera or projects off the image
-  kOccluded = 2,   ///< on the image but another body lies between
+  kVisible = 0,   ///< projects onto the image and nothing lies between
+  kOutside = 1,   ///< behind the camera or projects off the image
+  kOccluded = 2,  ///< on the image but another body lies between
 };
 
 /// The answer to a visibility query over N points.
 struct Visibility {
-  std::vector<ViewStatus> status;    ///< N statuses
-  std::vector<double> uv;            ///< N x 2 pixel coordinates; NaN behind the camera
-  std::vector<std::string> occluder; ///< N ids: the first body in the way, "" if none
+  std::vector<ViewStatus> status;     ///< N statuses
+  std::vector<double> uv;             ///< N x 2 pixel coordinates; NaN behind the camera
+  std::vector<std::string> occluder;  ///< N ids: the first body in the way, "" if none
 };
 
 class Scene {
@@ -184,10 +184,11 @@ class Scene {
   /// at rest. `X_WorldBody` holds one row-major 4x4 pose per id.
   /// @throws cogbaxter::Error if an id is unknown or not a robot body (nothing is changed).
   /// @throws std::invalid_argument if the counts differ or a pose is not rigid.
-  void set_robot_body_poses(const std::vector<std::string>& ids,
-                            const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 16,
-                                                                 Eigen::RowMajor>>& X_WorldBody,
-                            bool teleport = false);
+  void set_robot_body_poses(
+      const std::vector<std::string>& ids,
+      const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 16, Eigen::RowMajor>>&
+          X_WorldBody,
+      bool teleport = false);
 
   /// Adds arm `arm`'s gripper with its tip frame at `X_WorldGripper`, open. Its palm and
   /// fingers are bodies named `<arm>_gripper_palm`, `<arm>_gripper_l_finger` and
@@ -254,10 +255,10 @@ class Scene {
   /// A camera inside a body (a link modelled around the camera's mount) sees out through it.
   /// @throws cogbaxter::Error if an id in `ignore` is unknown.
   /// @throws std::invalid_argument for a non-rigid pose or invalid intrinsics.
-  Visibility visibility(const Eigen::Matrix4d& X_WorldCamera, const CameraIntrinsics& intrinsics,
-                        const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3,
-                                                             Eigen::RowMajor>>& p_World,
-                        const std::vector<std::string>& ignore = {}) const;
+  Visibility visibility(
+      const Eigen::Matrix4d& X_WorldCamera, const CameraIntrinsics& intrinsics,
+      const Eigen::Ref<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>& p_World,
+      const std::vector<std::string>& ignore = {}) const;
 
   /// Every body's pose and shape as boxes, for the renderer.
   BoxScene snapshot() const;

@@ -73,8 +73,8 @@ Rgb color_arg(const py::handle& obj, const char* name) {
   const auto values = ints_arg<3>(obj, name);
   for (std::size_t i = 0; i < 3; ++i) {
     if (values[i] < 0 || values[i] > 255) {
-      throw py::value_error(std::string(name) + "[" + std::to_string(i) + "] = " +
-                            std::to_string(values[i]) + " is outside 0..255");
+      throw py::value_error(std::string(name) + "[" + std::to_string(i) +
+                            "] = " + std::to_string(values[i]) + " is outside 0..255");
     }
     rgb[i] = static_cast<std::uint8_t>(values[i]);
   }
@@ -87,8 +87,8 @@ std::optional<Glyphs> glyphs_arg(const py::handle& obj, const char* name) {
   const auto values = ints_arg<6>(obj, name);
   for (std::size_t i = 0; i < 6; ++i) {
     if (values[i] < 0 || values[i] > 0x10FFFF) {
-      throw py::value_error(std::string(name) + "[" + std::to_string(i) + "] = " +
-                            std::to_string(values[i]) + " is not a Unicode code point");
+      throw py::value_error(std::string(name) + "[" + std::to_string(i) +
+                            "] = " + std::to_string(values[i]) + " is not a Unicode code point");
     }
     glyphs[i] = static_cast<std::int32_t>(values[i]);
   }
@@ -302,12 +302,12 @@ void bind_results(py::module_& m) {
           "net contact force (N, world frame) on fingers, palm and held block from everything "
           "else, averaged over the last step() call: zero in free air")
       .def_property_readonly(
-          "X_WorldGripper", [](const GripperReading& r) { return Eigen::Matrix4d(r.X_WorldGripper); },
+          "X_WorldGripper",
+          [](const GripperReading& r) { return Eigen::Matrix4d(r.X_WorldGripper); },
           "the tip frame's pose")
       .def("__repr__", [](const GripperReading& r) {
         std::ostringstream out;
-        out << "GripperReading(state="
-            << std::string(py::str(py::cast(r.state).attr("name")));
+        out << "GripperReading(state=" << std::string(py::str(py::cast(r.state).attr("name")));
         if (!r.held.empty()) out << ", held='" << r.held << "'";
         out << ", gap=" << r.gap << ", effort=" << format_vector(r.effort) << ")";
         return out.str();
@@ -344,7 +344,8 @@ void bind_results(py::module_& m) {
             static_assert(sizeof(ViewStatus) == sizeof(std::int32_t));
             const auto n = static_cast<py::ssize_t>(v.status.size());
             py::array_t<std::int32_t> status(n);
-            std::memcpy(status.mutable_data(), v.status.data(), sizeof(std::int32_t) * v.status.size());
+            std::memcpy(status.mutable_data(), v.status.data(),
+                        sizeof(std::int32_t) * v.status.size());
             return status;
           },
           "(N,) int32 ViewStatus values")
@@ -364,11 +365,12 @@ void bind_results(py::module_& m) {
       "(N,4,4) float64 X_WorldBox, size (N,3) float64, color (N,3) uint8, glyphs (N,6) int32 "
       "(faces +x,-x,+y,-y,+z,-z), kind (N,) int32 BodyKind; ids names the rows.")
       .def_readonly("ids", &BoxScene::ids)
-      .def_property_readonly("pose",
-                             [](const py::object& self) {
-                               const auto& s = self.cast<const BoxScene&>();
-                               return view(s.pose, {static_cast<py::ssize_t>(s.rows()), 4, 4}, self);
-                             })
+      .def_property_readonly(
+          "pose",
+          [](const py::object& self) {
+            const auto& s = self.cast<const BoxScene&>();
+            return view(s.pose, {static_cast<py::ssize_t>(s.rows()), 4, 4}, self);
+          })
       .def_property_readonly("size",
                              [](const py::object& self) {
                                const auto& s = self.cast<const BoxScene&>();
@@ -390,9 +392,8 @@ void bind_results(py::module_& m) {
                                return view(s.kind, {static_cast<py::ssize_t>(s.rows())}, self);
                              })
       .def("__len__", &BoxScene::rows)
-      .def("__repr__", [](const BoxScene& s) {
-        return "BoxScene(" + std::to_string(s.rows()) + " boxes)";
-      });
+      .def("__repr__",
+           [](const BoxScene& s) { return "BoxScene(" + std::to_string(s.rows()) + " boxes)"; });
 }
 
 void bind_arm_bodies(py::module_& m) {
@@ -443,10 +444,10 @@ void bind_arm_bodies(py::module_& m) {
           "body_poses",
           [](ArmBodies& a, const py::object& q) {
             const auto joints = np::checked_array<double>(q, "q", {a.chain().num_joints()});
-            const auto& rows = a.body_poses(Eigen::Map<const Eigen::VectorXd>(
-                joints.data(), a.chain().num_joints()));
-            py::array_t<double> out({static_cast<py::ssize_t>(rows.rows()), py::ssize_t{4},
-                                     py::ssize_t{4}});
+            const auto& rows = a.body_poses(
+                Eigen::Map<const Eigen::VectorXd>(joints.data(), a.chain().num_joints()));
+            py::array_t<double> out(
+                {static_cast<py::ssize_t>(rows.rows()), py::ssize_t{4}, py::ssize_t{4}});
             std::copy(rows.data(), rows.data() + rows.size(), out.mutable_data());
             return out;
           },
@@ -455,8 +456,7 @@ void bind_arm_bodies(py::module_& m) {
           "pose",
           [](ArmBodies& a, Scene& scene, const py::object& q, bool teleport) {
             const auto joints = np::checked_array<double>(q, "q", {a.chain().num_joints()});
-            a.pose(scene,
-                   Eigen::Map<const Eigen::VectorXd>(joints.data(), a.chain().num_joints()),
+            a.pose(scene, Eigen::Map<const Eigen::VectorXd>(joints.data(), a.chain().num_joints()),
                    teleport);
           },
           py::arg("scene"), py::arg("q"), py::kw_only(), py::arg("teleport") = false,
@@ -506,9 +506,8 @@ void bind_scene(py::module_& m) {
             spec.glyphs = glyphs_arg(glyphs, "glyphs");
             scene.add_block(id, pose_arg(X_WorldBlock, "X_WorldBlock"), spec);
           },
-          py::arg("id"), py::arg("X_WorldBlock"), py::kw_only(),
-          py::arg("size") = BlockSpec().size, py::arg("mass") = BlockSpec().mass,
-          py::arg("friction") = BlockSpec().friction,
+          py::arg("id"), py::arg("X_WorldBlock"), py::kw_only(), py::arg("size") = BlockSpec().size,
+          py::arg("mass") = BlockSpec().mass, py::arg("friction") = BlockSpec().friction,
           py::arg("color") = color_tuple(BlockSpec().color), py::arg("glyphs") = py::none(),
           "Adds a dynamic cube (edge `size` m, `mass` kg) at rest. `glyphs`: six code points "
           "for the faces +x,-x,+y,-y,+z,-z; by default a one-character id on every face.")
@@ -538,8 +537,7 @@ void bind_scene(py::module_& m) {
           },
           py::arg("id"), py::arg("X_WorldBody"), py::kw_only(), py::arg("size"),
           py::arg("shape") = RobotBodySpec().shape, py::arg("kind") = RobotBodySpec().kind,
-          py::arg("solid") = RobotBodySpec().solid,
-          py::arg("friction") = RobotBodySpec().friction,
+          py::arg("solid") = RobotBodySpec().solid, py::arg("friction") = RobotBodySpec().friction,
           py::arg("color") = color_tuple(RobotBodySpec().color),
           "Adds a kinematic body (an arm link, or the human's hand with kind=HAND). `size` is "
           "its bounding box; a body that is not solid pushes nothing but still blocks views.")
@@ -547,8 +545,8 @@ void bind_scene(py::module_& m) {
           "set_robot_body_poses",
           [](Scene& scene, const std::vector<std::string>& ids, const py::object& X_WorldBody,
              bool teleport) {
-            const auto poses = np::checked_array<double>(X_WorldBody, "X_WorldBody",
-                                                         {np::kAny, 4, 4});
+            const auto poses =
+                np::checked_array<double>(X_WorldBody, "X_WorldBody", {np::kAny, 4, 4});
             const Eigen::Map<const RowPoses> rows(poses.data(), poses.shape(0), 16);
             scene.set_robot_body_poses(ids, rows, teleport);
           },
@@ -576,8 +574,7 @@ void bind_scene(py::module_& m) {
            "Commands the fingers to close (holding a block both press on) or to open.")
       .def("gripper", &Scene::gripper, py::arg("arm"),
            "The gripper's GripperReading (state from the fingers' contacts, effort).")
-      .def("step", &Scene::step, py::arg("substeps") = 1,
-           py::call_guard<py::gil_scoped_release>(),
+      .def("step", &Scene::step, py::arg("substeps") = 1, py::call_guard<py::gil_scoped_release>(),
            "Advances by `substeps` substeps of 1/substep_rate s, without holding the GIL.")
       .def("has", &Scene::has, py::arg("id"))
       .def("ids", &Scene::ids, "every body's id, in the order they were added")

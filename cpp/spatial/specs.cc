@@ -21,8 +21,8 @@ std::string number(double value) {
 }
 
 // Requires lo < value <= hi (or lo <= value <= hi when `closed`), finite.
-void require_range(double value, double lo, double hi, const std::string& where,
-                   const char* name, bool closed = false) {
+void require_range(double value, double lo, double hi, const std::string& where, const char* name,
+                   bool closed = false) {
   const bool ok = std::isfinite(value) && (closed ? value >= lo : value > lo) && value <= hi;
   if (!ok) {
     throw std::invalid_argument(where + ": " + name + " must be in " + (closed ? "[" : "(") +
@@ -42,8 +42,8 @@ void require_glyphs(const Glyphs& glyphs, const std::string& where) {
   for (std::size_t face = 0; face < glyphs.size(); ++face) {
     const std::int32_t code = glyphs[face];
     if (code < 0 || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) {
-      throw std::invalid_argument(where + ": glyphs[" + std::to_string(face) + "] = " +
-                                  std::to_string(code) + " is not a Unicode code point");
+      throw std::invalid_argument(where + ": glyphs[" + std::to_string(face) +
+                                  "] = " + std::to_string(code) + " is not a Unicode code point");
     }
   }
 }
@@ -112,8 +112,7 @@ void GripperSpec::validate() const {
   const double open_width = gap(max_travel) + 2 * finger_size.y();
   if (palm_size.y() < open_width) {
     throw std::invalid_argument(where + ": palm_size.y (" + number(palm_size.y()) +
-                                ") is narrower than the open fingers (" + number(open_width) +
-                                ")");
+                                ") is narrower than the open fingers (" + number(open_width) + ")");
   }
 }
 

@@ -128,8 +128,7 @@ SceneState Scene::save_state() const {
     data->grippers.push_back({gripper->arm, gripper->X_start, gripper->X_target,
                               Motion::of(*gripper->body), gripper->anchor->getWorldTransform(),
                               gripper->closing, gripper->travel,
-                              gripper->held ? gripper->held->id : std::string(),
-                              gripper->effort});
+                              gripper->held ? gripper->held->id : std::string(), gripper->effort});
   }
   return SceneState(std::move(data));
 }

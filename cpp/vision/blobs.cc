@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 
 namespace cogbaxter::vision {
@@ -146,7 +146,7 @@ void BlobFinder::trace_inside(const cv::Mat& image, const Blob& blob,
   int x = x0, y = y0;
   boundary->emplace_back(x, y);
   const std::uint8_t* p = data + y0 * step + x0;
-  int back = 4;  // entering the start pixel from the west
+  int back = 4;    // entering the start pixel from the west
   int first = -1;  // the direction of the first move
   const std::size_t limit = 4 * static_cast<std::size_t>(blob.area) + 8;
   while (boundary->size() < limit) {

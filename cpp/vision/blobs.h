@@ -37,7 +37,8 @@ class BlobFinder {
     int parent;     // union-find
   };
   int root(int i);
-  static void trace_inside(const cv::Mat& image, const Blob& blob, std::vector<cv::Point>* boundary);
+  static void trace_inside(const cv::Mat& image, const Blob& blob,
+                           std::vector<cv::Point>* boundary);
   static void trace_clipped(const cv::Mat& image, const cv::Rect& roi, const Blob& blob,
                             std::vector<cv::Point>* boundary);
 

@@ -27,11 +27,12 @@ void validate_rigid(const double* X, const std::string& what) {
   }
   Eigen::Matrix3d R;
   R << X[0], X[1], X[2], X[4], X[5], X[6], X[8], X[9], X[10];
-  const double orthogonality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double orthogonality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthogonality > 1e-6 || R.determinant() < 0.0) {
-    throw std::invalid_argument(what + ": rotation part is not a rotation (R^T R differs from I by " +
-                                std::to_string(orthogonality) + ", det " +
-                                std::to_string(R.determinant()) + ")");
+    throw std::invalid_argument(
+        what + ": rotation part is not a rotation (R^T R differs from I by " +
+        std::to_string(orthogonality) + ", det " + std::to_string(R.determinant()) + ")");
   }
 }
 
@@ -42,10 +43,9 @@ void validate_scene(const BoxSceneView& scene) {
     for (int k = 0; k < 3; ++k) {
       const double s = scene.size[3 * i + k];
       if (!std::isfinite(s) || !(s > 0.0) || s > kMaxSceneExtent) {
-        throw std::invalid_argument("size[" + row + ", " + std::to_string(k) +
-                                    "] must be positive and at most " +
-                                    std::to_string(kMaxSceneExtent) + " m, got " +
-                                    std::to_string(s));
+        throw std::invalid_argument(
+            "size[" + row + ", " + std::to_string(k) + "] must be positive and at most " +
+            std::to_string(kMaxSceneExtent) + " m, got " + std::to_string(s));
       }
     }
     const std::int32_t kind = scene.kind[i];

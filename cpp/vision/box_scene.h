@@ -25,7 +25,7 @@ using cogbaxter::kFacesPerBox;
 /// printed on it reads (right) and stands (up), with right x up = normal. Side faces stand
 /// their glyphs upright along the box's +z; the top face reads along +x, the bottom along -x.
 struct FaceAxes {
-  int normal_axis;   ///< 0, 1, 2 for x, y, z
+  int normal_axis;  ///< 0, 1, 2 for x, y, z
   double normal_sign;
   int right_axis;
   double right_sign;
@@ -44,11 +44,11 @@ inline constexpr std::array<FaceAxes, kFacesPerBox> kFaceAxes{{
 
 /// A non-owning view of a box scene. Row i of each array describes box i.
 struct BoxSceneView {
-  const double* pose = nullptr;         ///< (n, 4, 4) X_WorldBox, row-major
-  const double* size = nullptr;         ///< (n, 3) full edge lengths, metres
-  const std::uint8_t* color = nullptr;  ///< (n, 3) RGB
-  const std::int32_t* glyphs = nullptr; ///< (n, 6) code point per face, 0 = none
-  const std::int32_t* kind = nullptr;   ///< (n,) BoxKind
+  const double* pose = nullptr;          ///< (n, 4, 4) X_WorldBox, row-major
+  const double* size = nullptr;          ///< (n, 3) full edge lengths, metres
+  const std::uint8_t* color = nullptr;   ///< (n, 3) RGB
+  const std::int32_t* glyphs = nullptr;  ///< (n, 6) code point per face, 0 = none
+  const std::int32_t* kind = nullptr;    ///< (n,) BoxKind
   std::size_t count = 0;
 
   /// X_WorldBox of box i (the array is row-major, Eigen's default is column-major).

@@ -89,7 +89,8 @@ CameraModel::CameraModel(const PinholeIntrinsics& intrinsics, const Distortion& 
     const double rd = r * radial_factor(r * r);
     require(rd > previous,
             "distortion is not invertible over the image (the radial map folds back at "
-            "normalised radius " + std::to_string(r) + ")");
+            "normalised radius " +
+                std::to_string(r) + ")");
     previous = rd;
     if (rd >= rd_needed) break;
     require(r < 100.0, "distortion never covers the image corners");
@@ -103,8 +104,7 @@ CameraModel::CameraModel(const PinholeIntrinsics& intrinsics, const Distortion& 
          {Eigen::Vector2d(s * (width - 1), 0.0), Eigen::Vector2d(s * (width - 1), height - 1.0),
           Eigen::Vector2d(0.0, s * (height - 1)), Eigen::Vector2d(width - 1.0, s * (height - 1))}) {
       const Eigen::Vector2d back = distort(undistort(pixel));
-      require((back - pixel).norm() < 1e-6,
-              "distortion is not invertible near the image border");
+      require((back - pixel).norm() < 1e-6, "distortion is not invertible near the image border");
     }
   }
 }
@@ -132,8 +132,7 @@ CameraModel CameraModel::window(int x0, int y0, int width, int height) const {
   require(x0 >= 0 && y0 >= 0 && static_cast<long long>(x0) + width <= this->width() &&
               static_cast<long long>(y0) + height <= this->height(),
           "window leaves the " + std::to_string(this->width()) + "x" +
-              std::to_string(this->height()) +
-              " image");
+              std::to_string(this->height()) + " image");
   return CameraModel(width, height, fx(), fy(), cx() - x0, cy() - y0, distortion_);
 }
 
@@ -161,7 +160,8 @@ double CameraModel::radial_factor(double r2) const {
 }
 
 Eigen::Vector2d CameraModel::distort(const Eigen::Vector2d& normalized) const {
-  const Eigen::Vector2d d = distort_normalized(distortion_, normalized.x(), normalized.y(), nullptr);
+  const Eigen::Vector2d d =
+      distort_normalized(distortion_, normalized.x(), normalized.y(), nullptr);
   return {fx() * d.x() + cx(), fy() * d.y() + cy()};
 }
 

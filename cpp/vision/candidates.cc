@@ -90,7 +90,8 @@ const std::uint8_t* threshold_table() {
     for (int lo = 0; lo < 256; ++lo) {
       for (int hi = 0; hi < 256; ++hi) {
         const double thr = std::pow(lo + kLogOffset, 1.0 - kLogFraction) *
-                               std::pow(hi + kLogOffset, kLogFraction) - kLogOffset;
+                               std::pow(hi + kLogOffset, kLogFraction) -
+                           kLogOffset;
         t[lo * 256 + hi] = static_cast<std::uint8_t>(std::clamp(std::lround(thr), 1L, 255L));
       }
     }
@@ -98,7 +99,6 @@ const std::uint8_t* threshold_table() {
   }();
   return table.data();
 }
-
 
 int find(const cv::Mat& grey, int decimation, double min_contrast_levels, Buffers* b,
          std::vector<Candidate>* out) {
@@ -123,7 +123,8 @@ int find(const cv::Mat& grey, int decimation, double min_contrast_levels, Buffer
     std::uint8_t* cmax = b->column_max.data();
     std::copy_n(small.ptr<std::uint8_t>(y0), w, cmin);
     std::copy_n(small.ptr<std::uint8_t>(y0), w, cmax);
-    for (int y = y0 + 1; y < y1; ++y) kernels::min_max_accumulate(small.ptr<std::uint8_t>(y), w, cmin, cmax);
+    for (int y = y0 + 1; y < y1; ++y)
+      kernels::min_max_accumulate(small.ptr<std::uint8_t>(y), w, cmin, cmax);
     std::uint8_t* mn = b->tile_min.data() + static_cast<std::size_t>(ty) * tw;
     std::uint8_t* mx = b->tile_max.data() + static_cast<std::size_t>(ty) * tw;
     kernels::min_max_groups4(cmin, cmax, full, mn, mx);
@@ -147,9 +148,9 @@ int find(const cv::Mat& grey, int decimation, double min_contrast_levels, Buffer
     const std::size_t up = static_cast<std::size_t>(std::max(0, ty - 1)) * tw;
     const std::size_t here = static_cast<std::size_t>(ty) * tw;
     const std::size_t down = static_cast<std::size_t>(std::min(th - 1, ty + 1)) * tw;
-    kernels::min3_max3(b->spread_min.data() + up, b->spread_min.data() + here, b->spread_min.data() + down,
-                       b->spread_max.data() + up, b->spread_max.data() + here, b->spread_max.data() + down,
-                       tw, lo, hi);
+    kernels::min3_max3(b->spread_min.data() + up, b->spread_min.data() + here,
+                       b->spread_min.data() + down, b->spread_max.data() + up,
+                       b->spread_max.data() + here, b->spread_max.data() + down, tw, lo, hi);
     std::uint8_t* thr = b->tile_thr.data() + here;
     kernels::ink_on_paper(lo, hi, tw, min_contrast, ink);
     // Most tiles have no contrast, and those that do come in clusters: eight flags are tested

@@ -63,8 +63,8 @@ Verdict screen_oblique(const Frame& frame, const Candidate& candidate) {
   std::array<Eigen::Vector2d, 4> rough;
   for (int k = 0; k < 4; ++k) rough[k] = model.undistort(candidate.corners[k]);
   const PlanarPose coarse = square_pose(rough, label::kRingOuter * model.config().block_size, 0);
-  if (coarse.ok && face_pose::view_angle(coarse.X_CameraModel) >
-                       model.config().max_view_angle + kObliqueSlack) {
+  if (coarse.ok &&
+      face_pose::view_angle(coarse.X_CameraModel) > model.config().max_view_angle + kObliqueSlack) {
     return Rejection::kOblique;
   }
   return std::nullopt;
@@ -77,10 +77,11 @@ Verdict locate_ring(const Frame& frame, const Candidate& candidate, double contr
   const DetectorModel& model = frame.model;
   ring_edges::EdgeBuffers* buffers = &frame.workspace.edge_buffers;
   // Within the ring's width inwards and the paper margin's outwards (about 0.14 of the side).
-  const double wide = std::clamp(0.14 * mean_side(candidate.corners), 2.0 + model.decimation(), 10.0);
+  const double wide =
+      std::clamp(0.14 * mean_side(candidate.corners), 2.0 + model.decimation(), 10.0);
   double rms = 0.0;
-  if (!ring_edges::fit_sides(model, frame.grey, contrast, candidate.corners,
-                             {wide, 6, +1.0, false}, buffers, &ring->pixels, &rms)) {
+  if (!ring_edges::fit_sides(model, frame.grey, contrast, candidate.corners, {wide, 6, +1.0, false},
+                             buffers, &ring->pixels, &rms)) {
     return Rejection::kEdges;
   }
   if (!ring_edges::fit_sides(model, frame.grey, contrast, ring->pixels,
@@ -148,9 +149,9 @@ Verdict measure_pose(const Frame& frame, const Ring& ring, int turn, Detection* 
       inner_pixels[k] = apply(ring.label_to_pixel, inner_model[k].x(), inner_model[k].y());
     }
     double inner_rms = 0.0;
-    if (!ring_edges::fit_sides(model, frame.grey, ring.levels.paper - ring.levels.ink,
-                               inner_pixels, {1.5, kInnerEdgePoints, -1.0, true},
-                               &frame.workspace.edge_buffers, &inner_normalized, &inner_rms)) {
+    if (!ring_edges::fit_sides(model, frame.grey, ring.levels.paper - ring.levels.ink, inner_pixels,
+                               {1.5, kInnerEdgePoints, -1.0, true}, &frame.workspace.edge_buffers,
+                               &inner_normalized, &inner_rms)) {
       return Rejection::kEdges;
     }
     if (inner_rms > kMaxEdgeRms) return Rejection::kStraightness;
@@ -162,14 +163,12 @@ Verdict measure_pose(const Frame& frame, const Ring& ring, int turn, Detection* 
   Eigen::Isometry3d Y = pose.X_CameraModel_alternative;
   double rms_chosen = pose.rms, rms_other = pose.rms_alternative;
   switch (face_pose::choose_branch(pose, block, frame.up_Camera)) {
-    case face_pose::Branch::kAmbiguous:
-      return Rejection::kAmbiguous;
+    case face_pose::Branch::kAmbiguous: return Rejection::kAmbiguous;
     case face_pose::Branch::kAlternative:
       std::swap(X, Y);
       std::swap(rms_chosen, rms_other);
       break;
-    case face_pose::Branch::kBest:
-      break;
+    case face_pose::Branch::kBest: break;
   }
   detection->view_angle = face_pose::view_angle(X);
   if (detection->view_angle > model.config().max_view_angle) return Rejection::kOblique;
@@ -185,7 +184,8 @@ Verdict measure_pose(const Frame& frame, const Ring& ring, int turn, Detection* 
 
 // Stages 2 to 5 for one candidate.
 Verdict refine(const Frame& frame, const Candidate& candidate, Detection* detection) {
-  const bool inside = label_check::within_frame(candidate.corners, frame.grey.cols, frame.grey.rows);
+  const bool inside =
+      label_check::within_frame(candidate.corners, frame.grey.cols, frame.grey.rows);
   const FrameSampler sampler{&frame.grey, inside};
   Eigen::Matrix3d H;
   if (!homography_from_4(square_corners(label::kRingOuter), candidate.corners, &H)) {
@@ -255,14 +255,14 @@ std::vector<Detection> detect(const DetectorModel& model, DetectorWorkspace* wor
     grey = cv::Mat(h, w, CV_8UC1, const_cast<std::uint8_t*>(image));
   } else {
     ws.grey_buffer.create(h, w, CV_8UC1);
-    kernels::rgb_to_grey(image, static_cast<std::size_t>(w) * h, ws.grey_buffer.ptr<std::uint8_t>());
+    kernels::rgb_to_grey(image, static_cast<std::size_t>(w) * h,
+                         ws.grey_buffer.ptr<std::uint8_t>());
     grey = ws.grey_buffer;
   }
   const Frame frame{model, ws, grey, up_Camera != nullptr ? &up : nullptr};
   ws.found.clear();
-  ws.statistics.contrast_tiles = candidates::find(grey, model.decimation(),
-                                                  model.config().min_contrast,
-                                                  &ws.candidate_buffers, &ws.candidates);
+  ws.statistics.contrast_tiles = candidates::find(
+      grey, model.decimation(), model.config().min_contrast, &ws.candidate_buffers, &ws.candidates);
   ws.statistics.candidates = static_cast<int>(ws.candidates.size());
   for (const Candidate& candidate : ws.candidates) {
     // A glyph that simplifies to a quadrilateral (O, B, D at a distance) would otherwise be

@@ -83,7 +83,8 @@ DetectorModel::DetectorModel(const CameraModel& camera, const DetectorConfig& co
       if (similarity > kIndistinguishable) {
         fail("alphabet glyphs " + GlyphAtlas::name(other.code_point) + " and " +
              GlyphAtlas::name(cp) + " look alike under a quarter turn (similarity " +
-             std::to_string(similarity) + "); a rotation-invariant detector cannot tell "
+             std::to_string(similarity) +
+             "); a rotation-invariant detector cannot tell "
              "them apart");
       }
     }

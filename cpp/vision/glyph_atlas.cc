@@ -25,8 +25,8 @@ std::vector<std::uint8_t> rasterize(std::int32_t code_point) {
   const cv::Size extent =
       cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, kFontScale, kStroke, &baseline);
   const cv::Point origin((kCanvas - extent.width) / 2, (kCanvas + extent.height) / 2);
-  cv::putText(canvas, text, origin, cv::FONT_HERSHEY_SIMPLEX, kFontScale, cv::Scalar(255),
-              kStroke, cv::LINE_AA);
+  cv::putText(canvas, text, origin, cv::FONT_HERSHEY_SIMPLEX, kFontScale, cv::Scalar(255), kStroke,
+              cv::LINE_AA);
   const cv::Rect ink = cv::boundingRect(canvas);
   if (ink.area() == 0) {
     throw std::invalid_argument("GlyphAtlas: the font draws nothing for " +
@@ -49,7 +49,8 @@ std::vector<std::uint8_t> rasterize(std::int32_t code_point) {
   cv::resize(box, level0, level0.size(), 0, 0, cv::INTER_AREA);
   for (int l = 1; l < GlyphAtlas::kLevels; ++l) {
     const int n = GlyphAtlas::kSize >> l;
-    const int src_stride = GlyphAtlas::level_stride(l - 1), dst_stride = GlyphAtlas::level_stride(l);
+    const int src_stride = GlyphAtlas::level_stride(l - 1),
+              dst_stride = GlyphAtlas::level_stride(l);
     const std::uint8_t* src = mips.data() + glyph_level_offset(l - 1) + src_stride + 1;
     std::uint8_t* dst = mips.data() + glyph_level_offset(l) + dst_stride + 1;
     for (int y = 0; y < n; ++y) {
@@ -112,7 +113,8 @@ std::vector<float> GlyphAtlas::cells(std::int32_t code_point, int g, double span
   if (mask == nullptr) {
     throw std::invalid_argument("GlyphAtlas: glyph " + name(code_point) + " is not in the atlas");
   }
-  if (g <= 0 || !(span > 0.0)) throw std::invalid_argument("GlyphAtlas.cells: g and span must be positive");
+  if (g <= 0 || !(span > 0.0))
+    throw std::invalid_argument("GlyphAtlas.cells: g and span must be positive");
   constexpr int kSub = 6;
   std::vector<float> out(static_cast<std::size_t>(g) * g);
   for (int i = 0; i < g; ++i) {

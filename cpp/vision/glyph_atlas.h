@@ -57,7 +57,8 @@ class GlyphAtlas {
 /// Offset of framed mip level `level` in a glyph's concatenated levels.
 constexpr int glyph_level_offset(int level) {
   int offset = 0;
-  for (int l = 0; l < level; ++l) offset += GlyphAtlas::level_stride(l) * GlyphAtlas::level_stride(l);
+  for (int l = 0; l < level; ++l)
+    offset += GlyphAtlas::level_stride(l) * GlyphAtlas::level_stride(l);
   return offset;
 }
 

@@ -58,8 +58,8 @@ double turned_similarity(const float* a, const float* b) {
 
 GlyphTemplate make_template(std::int32_t code_point) {
   const GlyphAtlas& atlas = GlyphAtlas::printable_ascii();
-  GlyphTemplate t{code_point, atlas.cells(code_point, kGrid, label::kDecodeSpan / label::kGlyphBox),
-                  {}};
+  GlyphTemplate t{
+      code_point, atlas.cells(code_point, kGrid, label::kDecodeSpan / label::kGlyphBox), {}};
   if (!normalize(t.cells.data())) t.cells.clear();
   return t;
 }
@@ -98,7 +98,8 @@ void sample_cells(const FrameSampler& frame, const Eigen::Matrix3d& label_to_pix
     }
   }
   const float per_cell = 1.0f / static_cast<float>(sub * sub);
-  for (int k = 0; k < kCells; ++k) cells[k] = (static_cast<float>(paper) - cells[k] * per_cell) * scale;
+  for (int k = 0; k < kCells; ++k)
+    cells[k] = (static_cast<float>(paper) - cells[k] * per_cell) * scale;
 }
 
 GlyphMatch match(const DetectorModel& model, float* cells) {

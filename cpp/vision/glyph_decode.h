@@ -35,9 +35,9 @@ void sample_cells(const FrameSampler& frame, const Eigen::Matrix3d& label_to_pix
 /// The best match of a sampled grid.
 struct GlyphMatch {
   const GlyphTemplate* best = nullptr;  ///< the closest alphabet glyph
-  int turn = 0;         ///< quarter turns of the grid that match it best
-  double score = 0.0;   ///< its similarity, -1..1 (0 for a blank label)
-  bool known = false;   ///< score >= min_score and no rival matches better
+  int turn = 0;                         ///< quarter turns of the grid that match it best
+  double score = 0.0;                   ///< its similarity, -1..1 (0 for a blank label)
+  bool known = false;                   ///< score >= min_score and no rival matches better
 };
 
 /// Matches the grid `cells` (sampled, not normalised; normalised in place) against the

@@ -23,13 +23,13 @@ void min_max_groups4(const std::uint8_t* col_lo, const std::uint8_t* col_hi, int
 
 /// Min and max over each entry and its two neighbours in a row (the row's ends are
 /// clamped): lo[x] = min(in_lo[x-1 .. x+1]), hi[x] = max(in_hi[x-1 .. x+1]); n >= 2.
-void min_max_spread3(const std::uint8_t* in_lo, const std::uint8_t* in_hi, int n,
-                     std::uint8_t* lo, std::uint8_t* hi);
+void min_max_spread3(const std::uint8_t* in_lo, const std::uint8_t* in_hi, int n, std::uint8_t* lo,
+                     std::uint8_t* hi);
 
 /// Element-wise min of three rows and max of three rows.
 void min3_max3(const std::uint8_t* lo_a, const std::uint8_t* lo_b, const std::uint8_t* lo_c,
-               const std::uint8_t* hi_a, const std::uint8_t* hi_b, const std::uint8_t* hi_c,
-               int n, std::uint8_t* lo, std::uint8_t* hi);
+               const std::uint8_t* hi_a, const std::uint8_t* hi_b, const std::uint8_t* hi_c, int n,
+               std::uint8_t* lo, std::uint8_t* hi);
 
 /// flags[x] = 1 where a region with darkest value lo[x] and brightest hi[x] holds ink on
 /// paper (hi - lo >= min_contrast and 5 lo <= 2 hi, i.e. lo <= 0.4 hi), else 0.

@@ -22,8 +22,8 @@ bool within_frame(const std::array<Eigen::Vector2d, 4>& corners, int cols, int r
   double reach = 0.0;
   for (const Eigen::Vector2d& c : corners) reach = std::max(reach, (c - centre).norm());
   reach = reach * (label::kPaper / label::kRingOuter) + 12.0;
-  return centre.x() - reach >= 0.0 && centre.y() - reach >= 0.0 &&
-         centre.x() + reach < cols - 1 && centre.y() + reach < rows - 1;
+  return centre.x() - reach >= 0.0 && centre.y() - reach >= 0.0 && centre.x() + reach < cols - 1 &&
+         centre.y() + reach < rows - 1;
 }
 
 BandLevels sample_bands(const FrameSampler& frame, const Eigen::Matrix3d& label_to_pixel,

@@ -15,10 +15,10 @@ namespace cogbaxter::vision::label_check {
 
 /// Grey levels sampled on the label's bands: the ring, and the paper on both sides of it.
 struct BandLevels {
-  double ink = 0.0;         ///< median of the ring's samples
-  double paper = 0.0;       ///< median of the paper's samples
-  float ring_max = 0.0f;    ///< the lightest ring sample
-  float paper_min = 0.0f;   ///< the darkest paper sample
+  double ink = 0.0;        ///< median of the ring's samples
+  double paper = 0.0;      ///< median of the paper's samples
+  float ring_max = 0.0f;   ///< the lightest ring sample
+  float paper_min = 0.0f;  ///< the darkest paper sample
 };
 
 /// Samples the ring and the paper on both sides of it through a label-to-pixel homography,

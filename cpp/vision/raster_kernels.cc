@@ -37,5 +37,4 @@ void add_noise(std::uint8_t* __restrict data, const std::int8_t* __restrict nois
   }
 }
 
-
 }  // namespace cogbaxter::vision::kernels

@@ -150,7 +150,8 @@ Renderer::Renderer(const CameraModel& camera, bool color)
     ideal_cx_ = 1.0 - std::floor(min_x);
     ideal_cy_ = 1.0 - std::floor(min_y);
     // A lens that spreads the image far beyond its size would need a raster too large to keep.
-    const double ideal_w = std::ceil(max_x + ideal_cx_) + 2, ideal_h = std::ceil(max_y + ideal_cy_) + 2;
+    const double ideal_w = std::ceil(max_x + ideal_cx_) + 2,
+                 ideal_h = std::ceil(max_y + ideal_cy_) + 2;
     if (!(ideal_w <= 4.0 * kMaxImageSide && ideal_h <= 4.0 * kMaxImageSide &&
           ideal_w * ideal_h <= 4.0 * kMaxImagePixels)) {
       throw std::invalid_argument("Renderer: the lens distortion spreads the image over " +
@@ -250,8 +251,10 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
 
   if (faces_.size() < kFacesPerBox * scene.count) faces_.resize(kFacesPerBox * scene.count);
   std::size_t tables = 0;
-  for (std::size_t i = 0; i < scene.count; ++i) tables += static_cast<BoxKind>(scene.kind[i]) == BoxKind::kTable;
-  if (tints_.size() < kTintBytes * kFacesPerBox * tables) tints_.resize(kTintBytes * kFacesPerBox * tables);
+  for (std::size_t i = 0; i < scene.count; ++i)
+    tables += static_cast<BoxKind>(scene.kind[i]) == BoxKind::kTable;
+  if (tints_.size() < kTintBytes * kFacesPerBox * tables)
+    tints_.resize(kTintBytes * kFacesPerBox * tables);
   std::size_t tinted = 0;
   std::fill(depth_.begin(), depth_.end(), 0.0f);
   std::fill(ids_.begin(), ids_.end(), kernels::kNoFace);
@@ -306,8 +309,8 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
       kernels::ShadedFace& face = faces_[id];
       // Lambert with ambient, in the world frame where the lamp is.
       const Eigen::Vector3d n_W = R_WB.col(axes.normal_axis) * axes.normal_sign;
-      const double lit = scale * (options.ambient + (1.0 - options.ambient) *
-                                                        std::max(0.0, -n_W.dot(light_W)));
+      const double lit =
+          scale * (options.ambient + (1.0 - options.ambient) * std::max(0.0, -n_W.dot(light_W)));
       auto set_colour = [&](float* target, const double albedo[3]) {
         if (channels_ == 3) {
           for (int c = 0; c < 3; ++c) target[c] = static_cast<float>(albedo[c] * lit);
@@ -340,9 +343,9 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
         // Pixel footprint in label units: from the projected edges when the whole face is in
         // front of the near plane, else from the nearest depth.
         double units_per_pixel = z_min / (fx * unit);
-        const bool unclipped = count == 4 && std::all_of(clipped, clipped + 4, [](const ClipVertex& c) {
-          return c.key < 8;
-        });
+        const bool unclipped =
+            count == 4 &&
+            std::all_of(clipped, clipped + 4, [](const ClipVertex& c) { return c.key < 8; });
         if (unclipped) {
           double px_per_unit = std::numeric_limits<double>::infinity();
           for (int k = 0; k < 4; ++k) {
@@ -353,8 +356,8 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
           units_per_pixel = 1.0 / std::max(px_per_unit, 1e-9);
         }
         face.aa = static_cast<float>(std::max(units_per_pixel, 1e-6));
-        const int level = level_for(GlyphAtlas::kSize * units_per_pixel / label::kGlyphBox,
-                                    GlyphAtlas::kLevels);
+        const int level =
+            level_for(GlyphAtlas::kSize * units_per_pixel / label::kGlyphBox, GlyphAtlas::kLevels);
         face.texture = atlas.level(glyph, level);
         face.texture_log2 = 7 - level;  // kSize = 128 = 2^7
       } else if (kind == BoxKind::kTable) {
@@ -376,7 +379,8 @@ void Renderer::setup_faces(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneV
         for (int c = 0; c < channels_; ++c) {
           const int gain = static_cast<int>(std::lround(face.base[c] * 256.0 / 255.0));
           face.gain[c] = gain;
-          for (int t = 0; t < 256; ++t) tint[4 * t + c] = static_cast<std::uint8_t>(std::min((t * gain + 128) >> 8, 255));
+          for (int t = 0; t < 256; ++t)
+            tint[4 * t + c] = static_cast<std::uint8_t>(std::min((t * gain + 128) >> 8, 255));
         }
         face.tint = tint;
       } else {
@@ -405,10 +409,10 @@ void Renderer::render(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& 
     for (int f = 0; f < kFacesPerBox; ++f) {
       const std::int32_t glyph = scene.glyphs[kFacesPerBox * i + f];
       if (glyph != 0 && !atlas.contains(glyph)) {
-        throw std::invalid_argument(
-            "glyphs[" + std::to_string(i) + ", " + std::to_string(f) + "] = " +
-            std::to_string(glyph) + " (" + GlyphAtlas::name(glyph) +
-            ") cannot be printed: labels use printable ASCII ('!' to '~')");
+        throw std::invalid_argument("glyphs[" + std::to_string(i) + ", " + std::to_string(f) +
+                                    "] = " + std::to_string(glyph) + " (" +
+                                    GlyphAtlas::name(glyph) +
+                                    ") cannot be printed: labels use printable ASCII ('!' to '~')");
       }
     }
   }
@@ -464,7 +468,9 @@ void Renderer::render(const Eigen::Matrix4d& X_WorldCamera, const BoxSceneView& 
 
 void Renderer::face_ids(std::int32_t* out) const {
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
-  auto id = [](kernels::FaceId f) { return f == kernels::kNoFace ? -1 : static_cast<std::int32_t>(f); };
+  auto id = [](kernels::FaceId f) {
+    return f == kernels::kNoFace ? -1 : static_cast<std::int32_t>(f);
+  };
   if (!rendered_) {
     std::fill(out, out + n, -1);
   } else if (distorted_) {

@@ -26,8 +26,8 @@
 #include "vision/box_scene.h"
 #include "vision/camera.h"
 #include "vision/raster_kernels.h"
-#include "vision/shading.h"
 #include "vision/sensor_noise.h"
+#include "vision/shading.h"
 
 namespace cogbaxter::vision {
 
@@ -96,15 +96,15 @@ class Renderer {
   int ideal_height_;
   double ideal_cx_;
   double ideal_cy_;
-  std::vector<float> depth_;           // inverse depth, 0 = nothing
-  std::vector<kernels::FaceId> ids_;   // face id, kNoFace = nothing
-  std::vector<std::int32_t> gather_;   // output pixel -> ideal pixel (distorted only)
+  std::vector<float> depth_;          // inverse depth, 0 = nothing
+  std::vector<kernels::FaceId> ids_;  // face id, kNoFace = nothing
+  std::vector<std::int32_t> gather_;  // output pixel -> ideal pixel (distorted only)
   // The gather as runs of output pixels that read consecutive ideal pixels (the lens bends
   // rows only slowly), for the shading pass.
   std::vector<kernels::GatherRun> gather_runs_;
   std::vector<std::int32_t> gather_row_start_;  // each output row's first run, plus an end
-  std::vector<float> ray_x_;           // undistorted x per output pixel (distorted) or column
-  std::vector<float> ray_y_;           // undistorted y per output pixel (distorted) or row
+  std::vector<float> ray_x_;  // undistorted x per output pixel (distorted) or column
+  std::vector<float> ray_y_;  // undistorted y per output pixel (distorted) or row
   // Per-frame scratch.
   std::vector<kernels::ShadedFace> faces_;  // indexed by face id
   std::vector<std::uint8_t> tints_;         // the wood faces' tint tables, 1 KiB each

@@ -69,8 +69,7 @@ bool fit_sides(const DetectorModel& model, const cv::Mat& grey, double contrast,
   const double to_pixels = search.normalized ? model.camera().fx() : 1.0;
   const int polarity = search.polarity > 0 ? 1 : -1;
   // A step of the ring over two pixels is most of the contrast; this keeps noise out.
-  const int threshold =
-      std::max(1, static_cast<int>(std::lround(kMinEdgeStep * contrast)));
+  const int threshold = std::max(1, static_cast<int>(std::lround(kMinEdgeStep * contrast)));
   const std::uint8_t* data = grey.ptr<std::uint8_t>();
   const std::ptrdiff_t row_step = static_cast<std::ptrdiff_t>(grey.step[0]);
   Line lines[4];
@@ -134,7 +133,8 @@ bool fit_sides(const DetectorModel& model, const cv::Mat& grey, double contrast,
       }
       if (best < 0) continue;  // no edge
       const double curvature = g0 - 2 * g1 + g2;
-      const double offset = curvature < 0 ? std::clamp(0.5 * (g0 - g2) / curvature, -0.5, 0.5) : 0.0;
+      const double offset =
+          curvature < 0 ? std::clamp(0.5 * (g0 - g2) / curvature, -0.5, 0.5) : 0.0;
       const double v = v0 + best + offset;
       const Eigen::Vector2d edge = columns ? Eigen::Vector2d(u, v) : Eigen::Vector2d(v, u);
       buffers->points.push_back(search.normalized ? model.undistort(edge) : edge);
@@ -145,7 +145,8 @@ bool fit_sides(const DetectorModel& model, const cv::Mat& grey, double contrast,
     Line line = fit_line(buffers->points.data(), static_cast<int>(buffers->points.size()));
     buffers->residuals.clear();
     for (const Eigen::Vector2d& p : buffers->points) {
-      buffers->residuals.push_back(static_cast<float>(std::abs(line.n.dot(p) - line.c) * to_pixels));
+      buffers->residuals.push_back(
+          static_cast<float>(std::abs(line.n.dot(p) - line.c) * to_pixels));
     }
     buffers->sorted = buffers->residuals;
     const double spread = std::max(0.25, 1.4826 * static_cast<double>(median_of(&buffers->sorted)));

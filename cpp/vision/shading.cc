@@ -99,8 +99,8 @@ __attribute__((target("avx2"))) inline __m128i pack_bytes(__m256i lanes) {
 // at byte offsets, the level is padded by three bytes; the low byte kept) and tinted by the
 // face's gain.
 __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, const float* rx,
-                                                      const float* ry, int n,
-                                                      std::uint8_t* out, const std::uint8_t* end) {
+                                                        const float* ry, int n, std::uint8_t* out,
+                                                        const std::uint8_t* end) {
   const __m256 U0 = _mm256_set1_ps(face.forms.U[0]), U1 = _mm256_set1_ps(face.forms.U[1]);
   const __m256 U2 = _mm256_set1_ps(face.forms.U[2]), V0 = _mm256_set1_ps(face.forms.V[0]);
   const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
@@ -124,15 +124,15 @@ __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, 
     // 64 (c 2^(width_log2 - 3) + a) + 8 d + b = (8 c) 2^width_log2 + ((8 a) | d) 8 + b.
     const __m256i u = _mm256_cvttps_epi32(uf), v = _mm256_cvttps_epi32(vf);
     const __m256i index = _mm256_or_si256(
-        _mm256_or_si256(_mm256_and_si256(u, seven),
-                        _mm256_slli_epi32(_mm256_or_si256(_mm256_and_si256(u, u_tiles),
-                                                          _mm256_and_si256(v, seven)), 3)),
+        _mm256_or_si256(
+            _mm256_and_si256(u, seven),
+            _mm256_slli_epi32(
+                _mm256_or_si256(_mm256_and_si256(u, u_tiles), _mm256_and_si256(v, seven)), 3)),
         _mm256_sllv_epi32(_mm256_and_si256(v, v_tiles), width_log2));
     // (texel, 1) . (gain, 128) in 16-bit pairs is texel * gain + 128: one multiply-add
     // instead of a 32-bit multiply (two slow uops) and an add.
     const __m256i texel = _mm256_or_si256(
-        _mm256_and_si256(_mm256_i32gather_epi32(texture, index, 1), byte),
-        one_high);
+        _mm256_and_si256(_mm256_i32gather_epi32(texture, index, 1), byte), one_high);
     // At most 255 * 2560 / 256: pack_bytes saturates it to 255.
     const __m256i lit = _mm256_srli_epi32(_mm256_madd_epi16(texel, gain), 8);
     store_bytes(out + k, pack_bytes(lit), std::min(8, n - k), end);
@@ -143,9 +143,9 @@ __attribute__((target("avx2,fma"))) void wood_grey_avx2(const ShadedFace& face, 
 // (with the glyph, by two gathers of texel pairs, in blocks that reach it) into `paper` and
 // `ink` (padded to whole blocks), and with `grey` the blended grey bytes.
 __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, const float* rx,
-                                                  const float* ry, int n, float* paper,
-                                                  float* ink, std::uint8_t* grey,
-                                                  const std::uint8_t* end) {
+                                                    const float* ry, int n, float* paper,
+                                                    float* ink, std::uint8_t* grey,
+                                                    const std::uint8_t* end) {
   const __m256 U0 = _mm256_set1_ps(face.forms.U[0]), U1 = _mm256_set1_ps(face.forms.U[1]);
   const __m256 U2 = _mm256_set1_ps(face.forms.U[2]), V0 = _mm256_set1_ps(face.forms.V[0]);
   const __m256 V1 = _mm256_set1_ps(face.forms.V[1]), V2 = _mm256_set1_ps(face.forms.V[2]);
@@ -180,24 +180,31 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
     __m256 i = _mm256_mul_ps(a, b);
     const __m256 near = _mm256_cmp_ps(d, reach, _CMP_LT_OQ);
     if (_mm256_movemask_ps(near) != 0) {
-      const __m256 tx = _mm256_min_ps(_mm256_max_ps(_mm256_fmsub_ps(_mm256_fmadd_ps(u, inv_glyph, half), texels, half), lowest), highest);
-      const __m256 ty = _mm256_min_ps(_mm256_max_ps(_mm256_fmsub_ps(_mm256_fnmadd_ps(v, inv_glyph, half), texels, half), lowest), highest);
+      const __m256 tx = _mm256_min_ps(
+          _mm256_max_ps(_mm256_fmsub_ps(_mm256_fmadd_ps(u, inv_glyph, half), texels, half), lowest),
+          highest);
+      const __m256 ty = _mm256_min_ps(
+          _mm256_max_ps(_mm256_fmsub_ps(_mm256_fnmadd_ps(v, inv_glyph, half), texels, half),
+                        lowest),
+          highest);
       const __m256 fx = _mm256_floor_ps(tx), fy = _mm256_floor_ps(ty);
       const __m256 ax = _mm256_sub_ps(tx, fx), ay = _mm256_sub_ps(ty, fy);
-      const __m256i offset = _mm256_add_epi32(
-          _mm256_mullo_epi32(_mm256_cvttps_epi32(fy), strides), _mm256_cvttps_epi32(fx));
+      const __m256i offset = _mm256_add_epi32(_mm256_mullo_epi32(_mm256_cvttps_epi32(fy), strides),
+                                              _mm256_cvttps_epi32(fx));
       // Pairs of texels (x0, x0 + 1) on rows y0 and y0 + 1; only lanes near the glyph read.
       const __m256i mask = _mm256_castps_si256(near);
-      const __m256i row0 = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), texture, offset, mask, 1);
+      const __m256i row0 =
+          _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), texture, offset, mask, 1);
       const __m256i row1 = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), texture,
-                                                        _mm256_add_epi32(offset, strides), mask, 1);
+                                                       _mm256_add_epi32(offset, strides), mask, 1);
       const __m256 t00 = _mm256_cvtepi32_ps(_mm256_and_si256(row0, byte));
       const __m256 t01 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(row0, 8), byte));
       const __m256 t10 = _mm256_cvtepi32_ps(_mm256_and_si256(row1, byte));
       const __m256 t11 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(row1, 8), byte));
       const __m256 top = _mm256_fmadd_ps(_mm256_sub_ps(t01, t00), ax, t00);
       const __m256 bottom = _mm256_fmadd_ps(_mm256_sub_ps(t11, t10), ax, t10);
-      const __m256 glyph = _mm256_mul_ps(_mm256_fmadd_ps(_mm256_sub_ps(bottom, top), ay, top), inv_255);
+      const __m256 glyph =
+          _mm256_mul_ps(_mm256_fmadd_ps(_mm256_sub_ps(bottom, top), ay, top), inv_255);
       i = _mm256_blendv_ps(i, _mm256_max_ps(i, glyph), near);
     }
     if (grey == nullptr) {
@@ -206,7 +213,8 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
       continue;
     }
     const __m256 surface = _mm256_fmadd_ps(_mm256_sub_ps(paper_colour, base), p, base);
-    const __m256 value = _mm256_add_ps(_mm256_fmadd_ps(_mm256_sub_ps(ink_colour, surface), i, surface), half);
+    const __m256 value =
+        _mm256_add_ps(_mm256_fmadd_ps(_mm256_sub_ps(ink_colour, surface), i, surface), half);
     // Lit colours are at most 2550 grey levels: pack_bytes saturates exactly as a clamp to
     // [0, 255] before truncation would (a value in (-1, 0) truncates to 0 either way).
     const __m256i lanes = _mm256_cvttps_epi32(value);
@@ -219,8 +227,8 @@ __attribute__((target("avx2,fma"))) void label_avx2(const ShadedFace& face, cons
 // through the face's tint table.
 template <int kChannels, bool kAvx2>
 COGBAXTER_INLINE void shade_wood(const ShadedFace& face, const float* __restrict rx,
-                                 const float* __restrict ry, int n,
-                                 std::int32_t* __restrict index, std::uint8_t* __restrict out,
+                                 const float* __restrict ry, int n, std::int32_t* __restrict index,
+                                 std::uint8_t* __restrict out,
                                  [[maybe_unused]] const std::uint8_t* end) {
 #if defined(COGBAXTER_AVX2_PASS)
   if constexpr (kAvx2 && kChannels == 1) {
@@ -342,23 +350,19 @@ COGBAXTER_INLINE void shade_label(const ShadedFace& face, const float* __restric
 }
 
 template <int kChannels, bool kAvx2>
-COGBAXTER_INLINE void shade_span(const ShadeJob& job, FaceId id, const float* rx,
-                                 const float* ry, int n, std::uint8_t* out) {
+COGBAXTER_INLINE void shade_span(const ShadeJob& job, FaceId id, const float* rx, const float* ry,
+                                 int n, std::uint8_t* out) {
   if (id == kNoFace) {
     fill<kChannels>(out, n, job.background);
     return;
   }
   const ShadedFace& face = job.faces[id];
   switch (face.shading) {
-    case Shading::kFlat:
-      fill<kChannels>(out, n, face.flat);
-      break;
+    case Shading::kFlat: fill<kChannels>(out, n, face.flat); break;
     case Shading::kWood:
       shade_wood<kChannels, kAvx2>(face, rx, ry, n, job.row_index, out, frame_end(job));
       break;
-    case Shading::kLabel:
-      shade_label<kChannels, kAvx2>(face, rx, ry, n, job, out);
-      break;
+    case Shading::kLabel: shade_label<kChannels, kAvx2>(face, rx, ry, n, job, out); break;
   }
 }
 
@@ -418,7 +422,6 @@ COGBAXTER_INLINE void shade_rows(const ShadeJob& job) {
     if (job.noise != nullptr) job.noise->add(line);
   }
 }
-
 
 #if defined(COGBAXTER_AVX2_PASS)
 __attribute__((target("arch=x86-64-v3"))) void shade_frame_avx2(const ShadeJob& job) {

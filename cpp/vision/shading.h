@@ -18,13 +18,13 @@ enum class Shading : std::uint8_t { kFlat, kLabel, kWood };
 /// Everything the shading pass needs about one visible face; colours are lit (brightness,
 /// Lambert and ambient applied), in grey levels, one value per output channel.
 struct ShadedFace {
-  FaceForms forms;        ///< u, v of the face as ratios of linear forms in the ray
+  FaceForms forms;  ///< u, v of the face as ratios of linear forms in the ray
   Shading shading;
-  std::uint8_t flat[3];   ///< flat faces: the rounded colour
-  float base[3];          ///< label: the block's colour around the label
-  float paper[3];         ///< label: the lit paper
-  float ink[3];           ///< label: the lit ink
-  float aa;               ///< label: label units per pixel, the width of anti-aliased edges
+  std::uint8_t flat[3];  ///< flat faces: the rounded colour
+  float base[3];         ///< label: the block's colour around the label
+  float paper[3];        ///< label: the lit paper
+  float ink[3];          ///< label: the lit ink
+  float aa;              ///< label: label units per pixel, the width of anti-aliased edges
   /// Glyph mip level (label, framed, 2^texture_log2 texels a side) or wood mip level (tiled,
   /// 2^texture_log2 x 2^texture_height_log2 texels).
   const std::uint8_t* texture;
@@ -53,7 +53,7 @@ constexpr int kRayPadding = 8;
 struct ShadeJob {
   int width = 0;
   int height = 0;
-  int channels = 1;                  ///< 1 (grey) or 3 (RGB)
+  int channels = 1;  ///< 1 (grey) or 3 (RGB)
   /// The visibility raster: face id per ideal pixel, rows `ideal_width` apart, followed by at
   /// least kIdPadding readable ids.
   const FaceId* ids = nullptr;
@@ -71,7 +71,7 @@ struct ShadeJob {
   std::uint8_t background[3] = {0, 0, 0};
   /// Sensor noise added to each row once shaded, in order (none if null).
   NoiseStream* noise = nullptr;
-  std::uint8_t* out = nullptr;       ///< height x width x channels bytes
+  std::uint8_t* out = nullptr;  ///< height x width x channels bytes
   /// Scratch of at least `width` elements each (rows of ids, rays and per-pixel terms);
   /// `row_ids` holds two rows of `width` + kIdPadding ids (with lens distortion one row is
   /// gathered while the other is shaded), the float rows have kRayPadding more.

@@ -22,7 +22,8 @@ bool unit_square_to(const std::array<Eigen::Vector2d, 4>& p, Eigen::Matrix3d* H)
   const double den = dx1 * dy2 - dx2 * dy1;
   // Collinearity, relative to the quadrilateral's size: the cross product of the two sides at
   // each corner against the squared extent.
-  const double extent = std::max({std::abs(x2 - x0) + std::abs(y2 - y0), std::abs(x3 - x1) + std::abs(y3 - y1)});
+  const double extent =
+      std::max({std::abs(x2 - x0) + std::abs(y2 - y0), std::abs(x3 - x1) + std::abs(y3 - y1)});
   const double tiny = 1e-9 * extent * extent;
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector2d a = p[(k + 1) % 4] - p[k], b = p[(k + 3) % 4] - p[k];
@@ -30,9 +31,7 @@ bool unit_square_to(const std::array<Eigen::Vector2d, 4>& p, Eigen::Matrix3d* H)
   }
   const double g = (dx3 * dy2 - dx2 * dy3) / den;
   const double h = (dx1 * dy3 - dx3 * dy1) / den;
-  *H << x1 - x0 + g * x1, x3 - x0 + h * x3, x0,
-        y1 - y0 + g * y1, y3 - y0 + h * y3, y0,
-        g, h, 1.0;
+  *H << x1 - x0 + g * x1, x3 - x0 + h * x3, x0, y1 - y0 + g * y1, y3 - y0 + h * y3, y0, g, h, 1.0;
   return H->allFinite();
 }
 
@@ -205,8 +204,7 @@ PlanarPose planar_pose(const Eigen::Vector2d* model, const Eigen::Vector2d* imag
   return result;
 }
 
-PlanarPose square_pose(const std::array<Eigen::Vector2d, 4>& corners, double side,
-                       int iterations) {
+PlanarPose square_pose(const std::array<Eigen::Vector2d, 4>& corners, double side, int iterations) {
   const std::array<Eigen::Vector2d, 4> model = square_corners(side);
   return planar_pose(model.data(), corners.data(), 4, iterations);
 }

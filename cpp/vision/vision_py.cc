@@ -49,7 +49,8 @@ using Array = py::array_t<T, py::array::c_style>;
 
 // A batch of points: (n, dim) or a single (dim,) point; returns the count and whether the
 // input was a single point (the result then drops its leading axis too).
-std::pair<py::ssize_t, bool> point_batch(const Array<double>& a, py::ssize_t dim, const char* name) {
+std::pair<py::ssize_t, bool> point_batch(const Array<double>& a, py::ssize_t dim,
+                                         const char* name) {
   if (a.ndim() == 1) {
     np::require_shape(a, {dim}, name);
     return {1, true};
@@ -64,15 +65,17 @@ py::array_t<double> map_points(py::handle points, py::ssize_t in_dim, py::ssize_
   const auto in = np::as_array<double>(points, name);
   const auto [n, single] = point_batch(in, in_dim, name);
   np::require_finite(in, name);
-  py::array_t<double> out = single ? py::array_t<double>({out_dim})
-                                   : py::array_t<double>({n, out_dim});
+  py::array_t<double> out =
+      single ? py::array_t<double>({out_dim}) : py::array_t<double>({n, out_dim});
   const double* src = in.data();
   double* dst = out.mutable_data();
   for (py::ssize_t i = 0; i < n; ++i) f(src + i * in_dim, dst + i * out_dim, i);
   return out;
 }
 
-Distortion distortion_from(const std::array<double, 5>& k) { return {k[0], k[1], k[2], k[3], k[4]}; }
+Distortion distortion_from(const std::array<double, 5>& k) {
+  return {k[0], k[1], k[2], k[3], k[4]};
+}
 
 // The scene's five arrays as a view; every array is used in place.
 struct SceneArrays {
@@ -84,10 +87,10 @@ struct SceneArrays {
 
 SceneArrays scene_arrays(py::handle pose, py::handle size, py::handle color, py::handle glyphs,
                          py::handle kind) {
-  SceneArrays s{np::as_array<double>(pose, "pose"), np::as_array<double>(size, "size"),
-                np::as_array<std::uint8_t>(color, "color"),
-                np::as_array<std::int32_t>(glyphs, "glyphs"), np::as_array<std::int32_t>(kind, "kind"),
-                {}};
+  SceneArrays s{
+      np::as_array<double>(pose, "pose"),         np::as_array<double>(size, "size"),
+      np::as_array<std::uint8_t>(color, "color"), np::as_array<std::int32_t>(glyphs, "glyphs"),
+      np::as_array<std::int32_t>(kind, "kind"),   {}};
   np::require_shape(s.kind, {np::kAny}, "kind");
   const py::ssize_t n = s.kind.shape(0);
   if (static_cast<std::size_t>(n) > Renderer::kMaxBoxes) {
@@ -98,8 +101,8 @@ SceneArrays scene_arrays(py::handle pose, py::handle size, py::handle color, py:
   np::require_shape(s.size, {n, 3}, "size");
   np::require_shape(s.color, {n, 3}, "color");
   np::require_shape(s.glyphs, {n, 6}, "glyphs");
-  s.view = {s.pose.data(), s.size.data(), s.color.data(), s.glyphs.data(), s.kind.data(),
-            static_cast<std::size_t>(n)};
+  s.view = {s.pose.data(),   s.size.data(), s.color.data(),
+            s.glyphs.data(), s.kind.data(), static_cast<std::size_t>(n)};
   return s;
 }
 
@@ -229,15 +232,16 @@ void register_vision(py::module_& m) {
       .def(
           "project",
           [](const CameraModel& c, py::handle points) {
-            return map_points(points, 3, 2, "p_CameraPoints", [&](const double* p, double* q, py::ssize_t) {
-              Eigen::Vector2d pixel;
-              if (c.project(Eigen::Vector3d(p[0], p[1], p[2]), &pixel)) {
-                q[0] = pixel.x();
-                q[1] = pixel.y();
-              } else {
-                q[0] = q[1] = std::numeric_limits<double>::quiet_NaN();
-              }
-            });
+            return map_points(points, 3, 2, "p_CameraPoints",
+                              [&](const double* p, double* q, py::ssize_t) {
+                                Eigen::Vector2d pixel;
+                                if (c.project(Eigen::Vector3d(p[0], p[1], p[2]), &pixel)) {
+                                  q[0] = pixel.x();
+                                  q[1] = pixel.y();
+                                } else {
+                                  q[0] = q[1] = std::numeric_limits<double>::quiet_NaN();
+                                }
+                              });
           },
           py::arg("p_CameraPoints"),
           "Pixels of points in the camera frame, (n, 3) -> (n, 2) (or (3,) -> (2,)); NaN for a "
@@ -245,11 +249,12 @@ void register_vision(py::module_& m) {
       .def(
           "distort",
           [](const CameraModel& c, py::handle points) {
-            return map_points(points, 2, 2, "normalized", [&](const double* p, double* q, py::ssize_t) {
-              const Eigen::Vector2d pixel = c.distort(Eigen::Vector2d(p[0], p[1]));
-              q[0] = pixel.x();
-              q[1] = pixel.y();
-            });
+            return map_points(
+                points, 2, 2, "normalized", [&](const double* p, double* q, py::ssize_t) {
+                  const Eigen::Vector2d pixel = c.distort(Eigen::Vector2d(p[0], p[1]));
+                  q[0] = pixel.x();
+                  q[1] = pixel.y();
+                });
           },
           py::arg("normalized"), "Normalised (undistorted) image coordinates to pixels.")
       .def(
@@ -273,13 +278,14 @@ void register_vision(py::module_& m) {
               throw py::value_error("depth: expected a scalar or one depth per pixel (" +
                                     std::to_string(n) + "), got " + std::to_string(d.size()));
             }
-            return map_points(pixels, 2, 3, "pixels", [&](const double* p, double* q, py::ssize_t i) {
-              const Eigen::Vector3d point = c.back_project(
-                  Eigen::Vector2d(p[0], p[1]), d.data()[d.size() == 1 ? 0 : i]);
-              q[0] = point.x();
-              q[1] = point.y();
-              q[2] = point.z();
-            });
+            return map_points(
+                pixels, 2, 3, "pixels", [&](const double* p, double* q, py::ssize_t i) {
+                  const Eigen::Vector3d point =
+                      c.back_project(Eigen::Vector2d(p[0], p[1]), d.data()[d.size() == 1 ? 0 : i]);
+                  q[0] = point.x();
+                  q[1] = point.y();
+                  q[2] = point.z();
+                });
           },
           py::arg("pixels"), py::arg("depth"),
           "Points in the camera frame seen at pixels, at the given depth (z), (n, 2) -> (n, 3).")
@@ -301,8 +307,7 @@ void register_vision(py::module_& m) {
       .def_readwrite("brightness", &RenderOptions::brightness)
       .def_readwrite("ambient", &RenderOptions::ambient)
       .def_property(
-          "light_direction_World",
-          [](const RenderOptions& o) { return o.light_direction_World; },
+          "light_direction_World", [](const RenderOptions& o) { return o.light_direction_World; },
           [](RenderOptions& o, py::handle v) {
             const auto a = np::checked_array<double>(v, "light_direction_World", {3});
             o.light_direction_World = Eigen::Vector3d(a.data()[0], a.data()[1], a.data()[2]);
@@ -311,8 +316,9 @@ void register_vision(py::module_& m) {
       .def_readwrite("blur_sigma", &RenderOptions::blur_sigma)
       .def_readwrite("seed", &RenderOptions::seed)
       .def_readwrite("background", &RenderOptions::background)
-      .def("validate", [](const RenderOptions& o) { cogbaxter::vision::validate_options(o); },
-           "Raises ValueError naming the first out-of-range field.");
+      .def(
+          "validate", [](const RenderOptions& o) { cogbaxter::vision::validate_options(o); },
+          "Raises ValueError naming the first out-of-range field.");
 
   py::class_<PyRenderer>(m, "Renderer",
                          "Software rasteriser of box scenes for one camera. Calls on one renderer "
@@ -322,9 +328,8 @@ void register_vision(py::module_& m) {
       .def(py::init<const CameraModel&, bool>(), py::arg("camera"), py::arg("color") = false)
       // reference_internal (pybind11's default for properties): the returned camera keeps
       // its renderer alive.
-      .def_property_readonly("camera", [](const PyRenderer& r) -> const CameraModel& {
-        return r.renderer.camera();
-      })
+      .def_property_readonly(
+          "camera", [](const PyRenderer& r) -> const CameraModel& { return r.renderer.camera(); })
       .def_property_readonly("color", [](const PyRenderer& r) { return r.renderer.color(); })
       .def_property_readonly("channels", [](const PyRenderer& r) { return r.renderer.channels(); })
       .def(
@@ -339,9 +344,8 @@ void register_vision(py::module_& m) {
             const CameraModel& camera = r.camera();
             py::array_t<std::uint8_t, py::array::c_style> image;
             if (out.is_none()) {
-              image = r.channels() == 3
-                          ? Array<std::uint8_t>({camera.height(), camera.width(), 3})
-                          : Array<std::uint8_t>({camera.height(), camera.width()});
+              image = r.channels() == 3 ? Array<std::uint8_t>({camera.height(), camera.width(), 3})
+                                        : Array<std::uint8_t>({camera.height(), camera.width()});
             } else {
               image = np::as_array<std::uint8_t>(out, "out");
               np::require_image(image, "out", camera.height(), camera.width(), {r.channels()});
@@ -386,7 +390,9 @@ void register_vision(py::module_& m) {
             for (std::int32_t cp : c.alphabet) s += code_point_string(cp);
             return s;
           },
-          [](DetectorConfig& c, const std::string& letters) { c.alphabet = alphabet_from(letters); })
+          [](DetectorConfig& c, const std::string& letters) {
+            c.alphabet = alphabet_from(letters);
+          })
       .def_readwrite("block_size", &DetectorConfig::block_size)
       .def_readwrite("max_distance", &DetectorConfig::max_distance)
       .def_readwrite("decimation", &DetectorConfig::decimation)
@@ -406,20 +412,22 @@ void register_vision(py::module_& m) {
            "Raises ValueError for an invalid alphabet or setting (the message says which).")
       // reference_internal: the returned camera keeps its model alive.
       .def_property_readonly("camera", &DetectorModel::camera)
-      .def_property_readonly("config", [](const DetectorModel& d) { return d.config(); },
-                             "A copy of the settings.")
+      .def_property_readonly(
+          "config", [](const DetectorModel& d) { return d.config(); }, "A copy of the settings.")
       .def_property_readonly("decimation", &DetectorModel::decimation);
 
   py::class_<Detection>(m, "Detection",
                         "One detected block face (read-only; array fields are new copies).")
-      .def_property_readonly("letter", [](const Detection& d) { return letter(d.code_point); },
-                             "The identified glyph, or None when the symbol is not in the "
-                             "alphabet.")
-      .def_property_readonly("best_letter",
-                             [](const Detection& d) { return letter(d.best_code_point); },
-                             "The alphabet glyph closest to the symbol (also when unknown).")
-      .def_property_readonly("unknown", [](const Detection& d) { return d.code_point == 0; },
-                             "True when the symbol is not in the detector's alphabet.")
+      .def_property_readonly(
+          "letter", [](const Detection& d) { return letter(d.code_point); },
+          "The identified glyph, or None when the symbol is not in the "
+          "alphabet.")
+      .def_property_readonly(
+          "best_letter", [](const Detection& d) { return letter(d.best_code_point); },
+          "The alphabet glyph closest to the symbol (also when unknown).")
+      .def_property_readonly(
+          "unknown", [](const Detection& d) { return d.code_point == 0; },
+          "True when the symbol is not in the detector's alphabet.")
       .def_readonly("code_point", &Detection::code_point, "letter's code point, 0 if unknown.")
       .def_readonly("best_code_point", &Detection::best_code_point)
       .def_readonly("score", &Detection::score,
@@ -460,7 +468,8 @@ void register_vision(py::module_& m) {
           [](const Detection& d) { return matrix_array(d.p_CameraBlock_alternative); },
           "(3,) the block centre under the other branch.")
       .def("__repr__", [](const Detection& d) {
-        const std::string name = d.code_point == 0 ? "None" : "'" + code_point_string(d.code_point) + "'";
+        const std::string name =
+            d.code_point == 0 ? "None" : "'" + code_point_string(d.code_point) + "'";
         return "Detection(letter=" + name + ", score=" + std::to_string(d.score) +
                ", p_CameraBlock=[" + std::to_string(d.p_CameraBlock.x()) + ", " +
                std::to_string(d.p_CameraBlock.y()) + ", " + std::to_string(d.p_CameraBlock.z()) +
@@ -487,10 +496,10 @@ void register_vision(py::module_& m) {
            py::arg("camera"), py::arg("config"))
       .def_property_readonly("model", [](const PyDetector& d) { return d.model; })
       // reference_internal: the returned camera keeps its detector (and so its model) alive.
-      .def_property_readonly("camera", [](const PyDetector& d) -> const CameraModel& {
-        return d.model->camera();
-      })
-      .def_property_readonly("decimation", [](const PyDetector& d) { return d.model->decimation(); })
+      .def_property_readonly(
+          "camera", [](const PyDetector& d) -> const CameraModel& { return d.model->camera(); })
+      .def_property_readonly("decimation",
+                             [](const PyDetector& d) { return d.model->decimation(); })
       .def(
           "statistics",
           [](PyDetector& d) {
@@ -502,10 +511,12 @@ void register_vision(py::module_& m) {
             py::dict counts;
             counts["contrast_tiles"] = s.contrast_tiles;
             counts["candidates"] = s.candidates;
-            for (int i = 0; i < cogbaxter::vision::kRejectionCount; ++i) counts[kNames[i]] = s.rejected[i];
+            for (int i = 0; i < cogbaxter::vision::kRejectionCount; ++i)
+              counts[kNames[i]] = s.rejected[i];
             py::list rejections;
             for (const auto& [why, centre] : s.rejections) {
-              rejections.append(py::make_tuple(kNames[static_cast<int>(why)], centre.x(), centre.y()));
+              rejections.append(
+                  py::make_tuple(kNames[static_cast<int>(why)], centre.x(), centre.y()));
             }
             return py::make_tuple(counts, rejections);
           },
@@ -518,9 +529,11 @@ void register_vision(py::module_& m) {
       "glyph_supported",
       [](std::int32_t cp) { return cogbaxter::vision::GlyphAtlas::supported(cp); },
       py::arg("code_point"), "Whether labels can print this code point.");
-  m.def("validate_scene", [](py::handle pose, py::handle size, py::handle color, py::handle glyphs,
-                             py::handle kind) {
-    cogbaxter::vision::validate_scene(scene_arrays(pose, size, color, glyphs, kind).view);
-  }, py::arg("pose"), py::arg("size"), py::arg("color"), py::arg("glyphs"), py::arg("kind"),
-     "Raises ValueError naming the first bad array, row and field of a box scene.");
+  m.def(
+      "validate_scene",
+      [](py::handle pose, py::handle size, py::handle color, py::handle glyphs, py::handle kind) {
+        cogbaxter::vision::validate_scene(scene_arrays(pose, size, color, glyphs, kind).view);
+      },
+      py::arg("pose"), py::arg("size"), py::arg("color"), py::arg("glyphs"), py::arg("kind"),
+      "Raises ValueError naming the first bad array, row and field of a box scene.");
 }

@@ -13,8 +13,8 @@ namespace {
 double lattice(int x, int y, int period, std::uint32_t salt) {
   x = ((x % period) + period) % period;
   y = ((y % period) + period) % period;
-  std::uint32_t h = static_cast<std::uint32_t>(x) * 374761393u + static_cast<std::uint32_t>(y) * 668265263u +
-                    salt * 2246822519u;
+  std::uint32_t h = static_cast<std::uint32_t>(x) * 374761393u +
+                    static_cast<std::uint32_t>(y) * 668265263u + salt * 2246822519u;
   h = (h ^ (h >> 13)) * 1274126177u;
   h ^= h >> 16;
   return (h & 0xFFFFFF) / static_cast<double>(0xFFFFFF);
@@ -80,7 +80,8 @@ WoodTexture::WoodTexture() {
     const int w_log2 = kWidthLog2 - l, w = 1 << w_log2, h = kHeight >> l;
     std::vector<std::uint8_t> tiled(levels[l].size() + kPadding, 0);
     for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) tiled[tiled_index(x, y, w_log2)] = levels[l][static_cast<std::size_t>(y) * w + x];
+      for (int x = 0; x < w; ++x)
+        tiled[tiled_index(x, y, w_log2)] = levels[l][static_cast<std::size_t>(y) * w + x];
     }
     levels[l].swap(tiled);
   }

@@ -38,8 +38,8 @@ class WoodTexture {
 
  private:
   WoodTexture();
-  std::vector<std::uint8_t> storage_;       // every level, each at a 64-byte boundary
-  const std::uint8_t* levels_[kLevels]{};   // into storage_
+  std::vector<std::uint8_t> storage_;      // every level, each at a 64-byte boundary
+  const std::uint8_t* levels_[kLevels]{};  // into storage_
 };
 
 }  // namespace cogbaxter::vision

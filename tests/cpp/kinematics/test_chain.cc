@@ -57,7 +57,8 @@ TEST(Chain, TipSitsAtTheFingertipsAndTheCameraWhereItIsMounted) {
   EXPECT_TRUE(X_HandTip.translation().isApprox(Eigen::Vector3d(0, 0, 0.1577), 1e-12));
   EXPECT_TRUE(X_HandTip.linear().isIdentity(1e-12));
   const Eigen::Isometry3d X_HandCamera = camera->forward_kinematics(none);
-  EXPECT_TRUE(X_HandCamera.translation().isApprox(Eigen::Vector3d(0.03825, 0.012, 0.015355), 1e-12));
+  EXPECT_TRUE(
+      X_HandCamera.translation().isApprox(Eigen::Vector3d(0.03825, 0.012, 0.015355), 1e-12));
 }
 
 TEST(Chain, HandCameraFollowsTheOpenCvOpticalConvention) {
@@ -101,7 +102,8 @@ TEST(Chain, PrismaticFingerSlidesAlongTheGripperY) {
   const Eigen::Isometry3d closed = finger->forward_kinematics(q);
   q(7) = 0.02;
   const Eigen::Isometry3d open = finger->forward_kinematics(q);
-  EXPECT_TRUE((open.translation() - closed.translation()).isApprox(0.02 * closed.linear().col(1), 1e-12));
+  EXPECT_TRUE(
+      (open.translation() - closed.translation()).isApprox(0.02 * closed.linear().col(1), 1e-12));
 }
 
 TEST(Chain, JacobianEqualsKdlAndFiniteDifferences) {
@@ -143,9 +145,11 @@ TEST(Chain, BatchEqualsSingleAndLinkPosesEndAtTheTip) {
   KDL::ChainFkSolverPos_recursive kdl_fk(chain->to_kdl());
   std::mt19937_64 rng(8);
   const int count = 50;
-  std::vector<double> q(static_cast<std::size_t>(count * 7)), X(static_cast<std::size_t>(count * 16));
+  std::vector<double> q(static_cast<std::size_t>(count * 7)),
+      X(static_cast<std::size_t>(count * 16));
   for (int i = 0; i < count; ++i) {
-    Eigen::Map<Eigen::VectorXd>(&q[static_cast<std::size_t>(7 * i)], 7) = random_within_limits(*chain, rng);
+    Eigen::Map<Eigen::VectorXd>(&q[static_cast<std::size_t>(7 * i)], 7) =
+        random_within_limits(*chain, rng);
   }
   chain->forward_kinematics_batch(q.data(), count, X.data());
   const std::size_t links = chain->link_names().size();
@@ -161,7 +165,8 @@ TEST(Chain, BatchEqualsSingleAndLinkPosesEndAtTheTip) {
     for (std::size_t k = 0; k < links; ++k) {
       KDL::Frame f;
       ASSERT_GE(kdl_fk.JntToCart(kq, f, static_cast<int>(k) + 1), 0);
-      EXPECT_TRUE(row_major_pose(&poses[16 * k]).isApprox(from_kdl(f), 1e-12)) << chain->link_names()[k];
+      EXPECT_TRUE(row_major_pose(&poses[16 * k]).isApprox(from_kdl(f), 1e-12))
+          << chain->link_names()[k];
     }
   }
   EXPECT_EQ(chain->link_index("right_wrist"), 8);
@@ -174,7 +179,8 @@ TEST(Chain, ReachBoundsEveryConfiguration) {
   double farthest = 0.0;
   for (int i = 0; i < 20000; ++i) {
     const Eigen::VectorXd q = random_within_limits(*chain, rng);
-    farthest = std::max(farthest, (chain->forward_kinematics(q).translation() - chain->p_BaseFirstJoint()).norm());
+    farthest = std::max(
+        farthest, (chain->forward_kinematics(q).translation() - chain->p_BaseFirstJoint()).norm());
   }
   EXPECT_LE(farthest, chain->reach());
   EXPECT_GT(farthest, 0.85 * chain->reach());  // and is not uselessly loose

@@ -81,7 +81,8 @@ TEST(Ik, SameSeedGivesTheSameAnswer) {
     IkOptions options = deterministic();
     options.random_seed = 1234;
     const IkResult first = a.solve(X, chain->mid_configuration(), options);
-    b.solve(chain->forward_kinematics(chain->mid_configuration()), chain->mid_configuration(), options);
+    b.solve(chain->forward_kinematics(chain->mid_configuration()), chain->mid_configuration(),
+            options);
     const IkResult second = b.solve(X, chain->mid_configuration(), options);  // b has history
     ASSERT_TRUE(first.ok());
     EXPECT_EQ(first.q, second.q);  // bit for bit
@@ -173,9 +174,9 @@ TEST(Ik, ExhaustedBudgetIsATimeout) {
   // One attempt at a pose that the limits forbid: too few to tell why it failed.
   const auto shoulder = Chain::from_urdf_file(baxter_urdf(), "base", "left_upper_shoulder");
   IkSolver shoulder_solver(shoulder);
-  const IkResult s = shoulder_solver.solve(
-      shoulder->forward_kinematics(Eigen::VectorXd::Constant(1, 2.5)), Eigen::VectorXd::Zero(1),
-      deterministic(1));
+  const IkResult s =
+      shoulder_solver.solve(shoulder->forward_kinematics(Eigen::VectorXd::Constant(1, 2.5)),
+                            Eigen::VectorXd::Zero(1), deterministic(1));
   EXPECT_EQ(s.status, IkStatus::timeout) << s.message;
   EXPECT_EQ(s.attempts, 1);
   EXPECT_NE(s.message.find("attempt budget"), std::string::npos) << s.message;
@@ -200,13 +201,16 @@ TEST(Ik, SymmetricYawReturnsTheCandidateNearestTheSeed) {
   const auto chain = Chain::from_urdf_file(baxter_urdf(), "base", "right_gripper");
   IkSolver solver(chain);
   const Eigen::Vector3d p(0.65, -0.35, -0.08);
-  const Eigen::VectorXd seed = solver.solve_top_down(p + Eigen::Vector3d(0, 0, 0.15), 0.2, 1,
-                                                     chain->mid_configuration(), deterministic()).q;
+  const Eigen::VectorXd seed = solver
+                                   .solve_top_down(p + Eigen::Vector3d(0, 0, 0.15), 0.2, 1,
+                                                   chain->mid_configuration(), deterministic())
+                                   .q;
   // Ask for a yaw a quarter turn off the seed's: with cube symmetry the solver may keep the
   // seed's yaw instead, which is nearer in joint space than any of the four single-yaw answers.
   double nearest_single = kInf;
   for (int i = 0; i < 4; ++i) {
-    const IkResult single = solver.solve_top_down(p, 0.2 + kPi / 2 + i * kPi / 2, 1, seed, deterministic());
+    const IkResult single =
+        solver.solve_top_down(p, 0.2 + kPi / 2 + i * kPi / 2, 1, seed, deterministic());
     if (single.ok()) nearest_single = std::min(nearest_single, (single.q - seed).norm());
   }
   const IkResult r = solver.solve_top_down(p, 0.2 + kPi / 2, 4, seed, deterministic());
@@ -246,8 +250,10 @@ TEST(Ik, BadArgumentsAreRejected) {
   bad = IkOptions{};
   bad.max_attempts = -1;
   EXPECT_THROW(solver.solve(X, seed, bad), std::invalid_argument);
-  EXPECT_THROW(solver.solve_top_down(Eigen::Vector3d(0.6, 0.3, std::nan("")), 0.0, 1, seed), std::invalid_argument);
-  EXPECT_THROW(solver.solve_top_down(Eigen::Vector3d(0.6, 0.3, 0.0), 0.0, 0, seed), std::invalid_argument);
+  EXPECT_THROW(solver.solve_top_down(Eigen::Vector3d(0.6, 0.3, std::nan("")), 0.0, 1, seed),
+               std::invalid_argument);
+  EXPECT_THROW(solver.solve_top_down(Eigen::Vector3d(0.6, 0.3, 0.0), 0.0, 0, seed),
+               std::invalid_argument);
   EXPECT_THROW(IkSolver(nullptr), std::invalid_argument);
   // A seed a hair outside a limit (a measured position) is taken as the limit.
   Eigen::VectorXd hair = seed;
@@ -272,8 +278,8 @@ TEST(Ik, EverySolveEndsWithinItsBudgetAndNoBudgetIsRefused) {
         << e.what();
   }
   EXPECT_THROW(solver.solve(X, Eigen::VectorXd::Zero(1), unbounded), std::invalid_argument);
-  EXPECT_THROW(solver.solve_top_down(Eigen::Vector3d(0.5, 0.5, 0), 0, 4,
-                                     Eigen::VectorXd::Zero(1), unbounded),
+  EXPECT_THROW(solver.solve_top_down(Eigen::Vector3d(0.5, 0.5, 0), 0, 4, Eigen::VectorXd::Zero(1),
+                                     unbounded),
                std::invalid_argument);
   // Either budget alone ends the search, which keeps looking for a solution within the limits
   // until the budget is spent.
@@ -286,7 +292,7 @@ TEST(Ik, EverySolveEndsWithinItsBudgetAndNoBudgetIsRefused) {
   IkOptions unattainable = deterministic(25);
   unattainable.tolerance = 1e-300;
   const IkResult r = IkSolver(arm).solve(arm->forward_kinematics(random_within_limits(*arm, rng)),
-                                        arm->mid_configuration(), unattainable);
+                                         arm->mid_configuration(), unattainable);
   EXPECT_EQ(r.status, IkStatus::timeout) << r.message;
   EXPECT_EQ(r.attempts, 25);
 }

@@ -64,10 +64,17 @@ TEST(UrdfChain, PathRunsFromBaseToTipThroughTheHand) {
   const ChainDescription chain = chain_from_urdf_file(baxter_urdf(), "base", "left_hand_camera");
   std::vector<std::string> links;
   for (const ChainLink& link : chain.links) links.push_back(link.link);
-  const std::vector<std::string> expected = {
-      "torso", "left_arm_mount", "left_upper_shoulder", "left_lower_shoulder",
-      "left_upper_elbow", "left_lower_elbow", "left_upper_forearm", "left_lower_forearm",
-      "left_wrist", "left_hand", "left_hand_camera"};
+  const std::vector<std::string> expected = {"torso",
+                                             "left_arm_mount",
+                                             "left_upper_shoulder",
+                                             "left_lower_shoulder",
+                                             "left_upper_elbow",
+                                             "left_lower_elbow",
+                                             "left_upper_forearm",
+                                             "left_lower_forearm",
+                                             "left_wrist",
+                                             "left_hand",
+                                             "left_hand_camera"};
   EXPECT_EQ(links, expected);
 }
 
@@ -187,9 +194,9 @@ TEST(UrdfChain, JointsThatDoNotFormATreeAreRefusedNamingTheJointAndLink) {
   // A cycle away from the root: a -> b is a tree; c -> d -> c hangs off nothing.
   expect_error_containing(
       [&] {
-        chain_from_urdf_string(
-            links + joint("ab", "a", "b") + joint("cd", "c", "d") + joint("dc", "d", "c") + "</robot>",
-            "a", "c", "cycle.urdf");
+        chain_from_urdf_string(links + joint("ab", "a", "b") + joint("cd", "c", "d") +
+                                   joint("dc", "d", "c") + "</robot>",
+                               "a", "c", "cycle.urdf");
       },
       "joint 'dc' closes a cycle: link 'c' is its own ancestor (c -> d -> c)");
   // Through the root's subtree: b -> c -> d -> b under a.
@@ -207,12 +214,14 @@ TEST(UrdfChain, HugeNumbersAreRefusedOrHandledWithoutOverflow) {
                             const std::string& limits) {
     return R"(<robot name="r"><link name="a"/><link name="b"/>
       <joint name="j" type="prismatic"><parent link="a"/><child link="b"/>
-      <origin xyz=")" + origin + R"(" rpy="0 0 0"/><axis xyz=")" + axis + R"("/>
-      <limit )" + limits + R"( effort="1" velocity="1"/></joint></robot>)";
+      <origin xyz=")" +
+           origin + R"(" rpy="0 0 0"/><axis xyz=")" + axis + R"("/>
+      <limit )" +
+           limits + R"( effort="1" velocity="1"/></joint></robot>)";
   };
   // An axis whose plain norm overflows is still a direction.
-  const ChainDescription big_axis =
-      chain_from_urdf_string(one_joint("0 0 0", "1e200 1e200 0", R"(lower="0" upper="1")"), "a", "b");
+  const ChainDescription big_axis = chain_from_urdf_string(
+      one_joint("0 0 0", "1e200 1e200 0", R"(lower="0" upper="1")"), "a", "b");
   EXPECT_TRUE(big_axis.links[0].axis.isApprox(Eigen::Vector3d(1, 1, 0).normalized()));
   // Limits whose width overflows: random restarts would draw infinities from them.
   expect_error_containing(
@@ -222,8 +231,9 @@ TEST(UrdfChain, HugeNumbersAreRefusedOrHandledWithoutOverflow) {
       },
       "joint 'j': limits [-1e+308, 1e+308] are not a finite interval");
   // Offsets whose sum overflows would give infinite forward kinematics.
-  const std::string far = one_joint("0 0 0", "1 0 0", R"(lower="0" upper="1")").replace(
-      0, 16, R"(<robot name="r"><link name="c"/><joint name="f" type="fixed">
+  const std::string far =
+      one_joint("0 0 0", "1 0 0", R"(lower="0" upper="1")")
+          .replace(0, 16, R"(<robot name="r"><link name="c"/><joint name="f" type="fixed">
       <origin xyz="1e308 1e308 1e308"/><parent link="b"/><child link="c"/></joint>)");
   expect_error_containing(
       [&] { Chain::from_urdf_string(far, "a", "c", "far.urdf"); },

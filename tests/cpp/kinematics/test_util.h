@@ -11,9 +11,7 @@
 
 namespace cogbaxter::kinematics::testing {
 
-inline std::string baxter_urdf() {
-  return std::string(COGBAXTER_SOURCE_DIR) + "/urdf/baxter.urdf";
-}
+inline std::string baxter_urdf() { return std::string(COGBAXTER_SOURCE_DIR) + "/urdf/baxter.urdf"; }
 
 inline Eigen::VectorXd random_within_limits(const Chain& chain, std::mt19937_64& rng) {
   Eigen::VectorXd q(chain.num_joints());

@@ -50,8 +50,7 @@ TEST(XmlCheck, AcceptsTheBaxterUrdfAndOrdinaryXml) {
 
 TEST(XmlCheck, DeepNestingIsRefusedAtTheFirstElementTooDeep) {
   EXPECT_EQ(failure(nested(100)), "");
-  EXPECT_EQ(failure(nested(101)),
-            "t.urdf:1:301: malformed XML: elements nested deeper than 100");
+  EXPECT_EQ(failure(nested(101)), "t.urdf:1:301: malformed XML: elements nested deeper than 100");
   XmlLimits shallow;
   shallow.max_depth = 3;
   EXPECT_EQ(failure("<a><b/><b><c/></b></a>", shallow), "");
@@ -80,7 +79,8 @@ TEST(XmlCheck, UnterminatedConstructsAreRefusedWhereTheyStart) {
   EXPECT_EQ(failure("<r a=\"x"), "t.urdf:1:6: malformed XML: unterminated value of attribute 'a'");
   EXPECT_EQ(failure("<r a='x'"), "t.urdf:1:1: malformed XML: unterminated start tag <r>");
   EXPECT_EQ(failure("<r><!DOCTYPE"), "t.urdf:1:4: malformed XML: unterminated declaration");
-  EXPECT_EQ(failure("<?xml version='1'"), "t.urdf:1:1: malformed XML: unterminated XML declaration");
+  EXPECT_EQ(failure("<?xml version='1'"),
+            "t.urdf:1:1: malformed XML: unterminated XML declaration");
   EXPECT_EQ(failure("<r><?pi"), "t.urdf:1:4: malformed XML: unterminated processing instruction");
   EXPECT_EQ(failure("<r><a></a>"), "t.urdf:1:1: malformed XML: element <r> is never closed");
 }
@@ -88,20 +88,23 @@ TEST(XmlCheck, UnterminatedConstructsAreRefusedWhereTheyStart) {
 TEST(XmlCheck, TextOnWhichTinyXmlWouldSkipMarkupIsRefused) {
   // A character reference makes TinyXML jump to the next ';' wherever it is: here over the
   // closing quote and the nested elements.
-  EXPECT_NE(failure("<r a=\"&#x\";\"><a><a></a></a>x1;\"</r>").find("1:7: malformed XML: malformed "
-                                                                   "character reference"),
+  EXPECT_NE(failure("<r a=\"&#x\";\"><a><a></a></a>x1;\"</r>")
+                .find("1:7: malformed XML: malformed "
+                      "character reference"),
             std::string::npos);
   EXPECT_NE(failure("<r>&#12a;</r>").find("1:4:"), std::string::npos);
   // A UTF-8 lead byte makes it skip the bytes after it, here a closing quote.
   EXPECT_EQ(failure("<r a=\"\xF0\"\"></r>"),
             "t.urdf:1:7: malformed XML: not UTF-8 (a malformed byte sequence)");
-  EXPECT_EQ(failure("<r>\xC0\xAF</r>"), "t.urdf:1:4: malformed XML: not UTF-8 (a malformed byte sequence)");
+  EXPECT_EQ(failure("<r>\xC0\xAF</r>"),
+            "t.urdf:1:4: malformed XML: not UTF-8 (a malformed byte sequence)");
   EXPECT_EQ(failure(std::string("<r>\0</r>", 8)), "t.urdf:1:4: malformed XML: NUL character");
   // Every "<?xml..." is a declaration to TinyXML, read with its own rules.
   EXPECT_NE(failure("<r><?xml-a version=\"?><!--\"><a></a>--></r>").find("reserved"),
             std::string::npos);
   EXPECT_NE(failure("<r/><?xml version='1'?>").find("must come first"), std::string::npos);
-  EXPECT_NE(failure("<?xml version='1' other='2'?><r/>").find("unknown XML declaration attribute 'other'"),
+  EXPECT_NE(failure("<?xml version='1' other='2'?><r/>")
+                .find("unknown XML declaration attribute 'other'"),
             std::string::npos);
   EXPECT_NE(failure("<r><?php if (a > b) ?></r>").find("first '>'"), std::string::npos);
   EXPECT_NE(failure("<!DOCTYPE r [ <!ENTITY e 'x'> ]><r/>").find("text outside the root"),
@@ -115,7 +118,8 @@ TEST(XmlCheck, StructureErrorsNameBothEnds) {
   EXPECT_EQ(failure("<r/>\n<r/>"),
             "t.urdf:2:1: malformed XML: a second root element (the first starts at 1:1)");
   EXPECT_EQ(failure("x<r/>"), "t.urdf:1:1: malformed XML: text outside the root element");
-  EXPECT_EQ(failure("<r a=1/>"), "t.urdf:1:6: malformed XML: the value of attribute 'a' must be quoted");
+  EXPECT_EQ(failure("<r a=1/>"),
+            "t.urdf:1:6: malformed XML: the value of attribute 'a' must be quoted");
   EXPECT_EQ(failure("<r a/>"), "t.urdf:1:5: malformed XML: attribute 'a' has no '=' value");
   EXPECT_EQ(failure("<r \"a\"/>"),
             "t.urdf:1:4: malformed XML: expected an attribute name, '>' or '/>' in <r>");
@@ -123,7 +127,8 @@ TEST(XmlCheck, StructureErrorsNameBothEnds) {
             "t.urdf:1:4: malformed XML: '<' must start a tag, a comment or a declaration");
   EXPECT_EQ(failure("  "), "t.urdf:1:3: malformed XML: no root element");
   // Columns count characters: the 'é' is two bytes.
-  EXPECT_EQ(failure("<r>\xC3\xA9</x>"), "t.urdf:1:5: malformed XML: end tag </x> does not match <r> at 1:1");
+  EXPECT_EQ(failure("<r>\xC3\xA9</x>"),
+            "t.urdf:1:5: malformed XML: end tag </x> does not match <r> at 1:1");
 }
 
 TEST(XmlCheck, SizeAndAttributeCountAreBounded) {
@@ -133,7 +138,8 @@ TEST(XmlCheck, SizeAndAttributeCountAreBounded) {
   EXPECT_EQ(failure("<r a='1' b='2' c='3'/>", limits),
             "t.urdf:1:1: malformed XML: element <r> has more than 2 attributes");
   limits.max_bytes = 10;
-  EXPECT_EQ(failure("<robot name='r'/>", limits), "t.urdf: 17 bytes, more than the 10 a URDF may have");
+  EXPECT_EQ(failure("<robot name='r'/>", limits),
+            "t.urdf: 17 bytes, more than the 10 a URDF may have");
 }
 
 }  // namespace

@@ -16,8 +16,8 @@ using testing::position;
 using testing::substeps;
 
 std::shared_ptr<const kinematics::Chain> left_arm() {
-  return kinematics::Chain::from_urdf_file(
-      COGBAXTER_SOURCE_DIR "/urdf/baxter.urdf", "base", "left_gripper");
+  return kinematics::Chain::from_urdf_file(COGBAXTER_SOURCE_DIR "/urdf/baxter.urdf", "base",
+                                           "left_gripper");
 }
 
 // The URDF's collision cylinders of three links (radius 0.06).
@@ -77,8 +77,8 @@ TEST(ArmBodies, BodiesAndGripperFollowTheChain) {
   EXPECT_LT((scene.pose("left_wrist") - X_expected).cwiseAbs().maxCoeff(), 1e-6);
   scene.step(12);
   EXPECT_LT((scene.pose("left_wrist").topRightCorner<3, 1>() -
-             Eigen::Vector3d(arm.body_poses(q2).row(2).reshaped<Eigen::RowMajor>(4, 4)
-                                 .topRightCorner<3, 1>()))
+             Eigen::Vector3d(
+                 arm.body_poses(q2).row(2).reshaped<Eigen::RowMajor>(4, 4).topRightCorner<3, 1>()))
                 .norm(),
             1e-6);
 }
@@ -90,8 +90,8 @@ TEST(ArmBodies, SwingingForearmKnocksABlockOffTheTable) {
   ArmBodies arm(chain, link_bodies());
   // Put a block where the wrist will be, on a table just below it.
   const Eigen::VectorXd q_end = configuration(0.0);
-  const Eigen::Vector3d p_wrist = arm.body_poses(q_end).row(2).reshaped<Eigen::RowMajor>(4, 4)
-                                      .topRightCorner<3, 1>();
+  const Eigen::Vector3d p_wrist =
+      arm.body_poses(q_end).row(2).reshaped<Eigen::RowMajor>(4, 4).topRightCorner<3, 1>();
   TableSpec table;
   table.size = Eigen::Vector3d(1.0, 1.0, 0.05);
   scene.add_table("table", at(p_wrist.x(), p_wrist.y(), p_wrist.z() - kBlock / 2 - 0.025), table);

@@ -54,11 +54,11 @@ TEST_F(QueryTest, RayFromAboveHitsTheTopBlock) {
   EXPECT_NEAR(hit.p_World.z(), 2 * kBlock, 1e-3);
   EXPECT_NEAR(hit.distance, 1 - 2 * kBlock, 1e-3);
   EXPECT_GT(hit.normal.z(), 0.99);
-  const RayHit below = scene.ray_cast(Eigen::Vector3d(0.005, 0, 1), Eigen::Vector3d(0.005, 0, -1),
-                                      {"B"});
+  const RayHit below =
+      scene.ray_cast(Eigen::Vector3d(0.005, 0, 1), Eigen::Vector3d(0.005, 0, -1), {"B"});
   EXPECT_EQ(below.id, "A");
-  const RayHit table = scene.ray_cast(Eigen::Vector3d(0.005, 0, 1),
-                                      Eigen::Vector3d(0.005, 0, -1), {"A", "B"});
+  const RayHit table =
+      scene.ray_cast(Eigen::Vector3d(0.005, 0, 1), Eigen::Vector3d(0.005, 0, -1), {"A", "B"});
   EXPECT_EQ(table.id, "table");
   EXPECT_NEAR(table.p_World.z(), 0, 1e-3);
 }
@@ -153,11 +153,11 @@ TEST_F(QueryTest, RayThatMeetsNothingSaysSo) {
 TEST_F(QueryTest, CameraSeesTopFacesAndNotWhatTheyHide) {
   const Eigen::Matrix4d X_WorldCamera = looking_down(0.1, 0, 0.5);
   const auto p_World = points({
-      Eigen::Vector3d(0, 0, 2 * kBlock),       // B's top face centre: visible
-      Eigen::Vector3d(0, 0, kBlock),           // B's centre... is A's top: hidden by B
-      Eigen::Vector3d(0.2, 0, kBlock),         // C's top face: visible
-      Eigen::Vector3d(2.0, 0, 0),              // far off to the side: off the image
-      Eigen::Vector3d(0.1, 0, 0.9),            // behind the camera
+      Eigen::Vector3d(0, 0, 2 * kBlock),  // B's top face centre: visible
+      Eigen::Vector3d(0, 0, kBlock),      // B's centre... is A's top: hidden by B
+      Eigen::Vector3d(0.2, 0, kBlock),    // C's top face: visible
+      Eigen::Vector3d(2.0, 0, 0),         // far off to the side: off the image
+      Eigen::Vector3d(0.1, 0, 0.9),       // behind the camera
   });
   const Visibility v = scene.visibility(X_WorldCamera, hand_camera(), p_World);
   ASSERT_EQ(v.status.size(), 5u);
@@ -197,11 +197,11 @@ TEST_F(QueryTest, ImageBoundsFollowTheIntrinsics) {
   const double depth = 0.5 - kBlock;  // to C's top face at z = 0.05
   const double edge_x = (640 - 331.3) / 403.1 * depth;
   const Eigen::Matrix4d X_WorldCamera = looking_down(0.2 - edge_x + 0.002, 0, 0.5);
-  const Visibility v = scene.visibility(X_WorldCamera, hand_camera(),
-                                        points({Eigen::Vector3d(0.2, 0, kBlock)}));
+  const Visibility v =
+      scene.visibility(X_WorldCamera, hand_camera(), points({Eigen::Vector3d(0.2, 0, kBlock)}));
   EXPECT_EQ(v.status[0], ViewStatus::kVisible);
-  const Visibility off = scene.visibility(looking_down(0.2 - edge_x - 0.002, 0, 0.5),
-                                          hand_camera(), points({Eigen::Vector3d(0.2, 0, kBlock)}));
+  const Visibility off = scene.visibility(looking_down(0.2 - edge_x - 0.002, 0, 0.5), hand_camera(),
+                                          points({Eigen::Vector3d(0.2, 0, kBlock)}));
   EXPECT_EQ(off.status[0], ViewStatus::kOutside);
   EXPECT_GT(off.uv[0], 640);
 }
@@ -233,9 +233,15 @@ TEST_F(QueryTest, SnapshotHasEveryBodyAsABox) {
   scene.add_block("unknown", at(-0.2, 0, kBlock / 2), marked);
   scene.add_gripper("left", at(0.3, 0.3, 0.3));
   const BoxScene snapshot = scene.snapshot();
-  const std::vector<std::string> expected_ids = {
-      "table", "A", "B", "C", "left_upper_arm", "unknown",
-      "left_gripper_palm", "left_gripper_l_finger", "left_gripper_r_finger"};
+  const std::vector<std::string> expected_ids = {"table",
+                                                 "A",
+                                                 "B",
+                                                 "C",
+                                                 "left_upper_arm",
+                                                 "unknown",
+                                                 "left_gripper_palm",
+                                                 "left_gripper_l_finger",
+                                                 "left_gripper_r_finger"};
   ASSERT_EQ(snapshot.ids, expected_ids);
   const std::size_t n = expected_ids.size();
   ASSERT_EQ(snapshot.pose.size(), 16 * n);

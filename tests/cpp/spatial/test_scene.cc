@@ -259,9 +259,9 @@ TEST(Scene, CylinderLinkCollides) {
   // would mean the cylinder does not collide.
   const auto touching = scene.touching("A");
   const double z = position(scene, "A").z();
-  EXPECT_TRUE((std::find(touching.begin(), touching.end(), "upper_arm") != touching.end() &&
-               z > 0.2) ||
-              z < 0.03)
+  EXPECT_TRUE(
+      (std::find(touching.begin(), touching.end(), "upper_arm") != touching.end() && z > 0.2) ||
+      z < 0.03)
       << "z = " << z;
 }
 
@@ -332,7 +332,8 @@ TEST(Scene, SetRobotBodyPosesChecksEverythingFirst) {
   poses(1, 0) = 2;  // not a rotation
   EXPECT_THROW(scene.set_robot_body_poses({"a", "b"}, poses, true), std::invalid_argument);
   EXPECT_NEAR(scene.pose("a")(0, 3), 0, 1e-9);  // unchanged
-  EXPECT_THROW(scene.set_robot_body_poses({"a"}, poses, true), std::invalid_argument);  // 1 id, 2 poses
+  EXPECT_THROW(scene.set_robot_body_poses({"a"}, poses, true),
+               std::invalid_argument);  // 1 id, 2 poses
   EXPECT_THROW(scene.set_robot_body_poses({"a", "zz"}, poses, true), Error);
   poses.row(1) = poses.row(0);
   scene.set_robot_body_poses({"a", "b"}, poses, true);

@@ -64,7 +64,8 @@ TEST_P(CameraRoundTrip, ProjectThenBackProject) {
   const int width = GetParam();
   const CameraModel c = CameraModel::baxter_hand(width, width * 5 / 8);
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> pixel_x(0.0, c.width() - 1.0), pixel_y(0.0, c.height() - 1.0);
+  std::uniform_real_distribution<double> pixel_x(0.0, c.width() - 1.0),
+      pixel_y(0.0, c.height() - 1.0);
   std::uniform_real_distribution<double> depth(0.05, 3.0);
   for (int i = 0; i < 2000; ++i) {
     // Pixel -> point -> pixel.
@@ -96,7 +97,8 @@ TEST(Camera, DistortionRoundTripOverTheWholeImage) {
 
 TEST(Camera, DistortionIsReallyApplied) {
   const CameraModel distorted = CameraModel::baxter_hand(1280, 800);
-  const CameraModel pinhole(1280, 800, distorted.fx(), distorted.fy(), distorted.cx(), distorted.cy());
+  const CameraModel pinhole(1280, 800, distorted.fx(), distorted.fy(), distorted.cx(),
+                            distorted.cy());
   const Eigen::Vector3d corner(0.7, 0.45, 0.5);  // near the corner of the full sensor
   Eigen::Vector2d a, b;
   ASSERT_TRUE(distorted.project(corner, &a));
@@ -110,7 +112,7 @@ TEST(Camera, ProjectionRefusesWhatCannotBeSeen) {
   EXPECT_FALSE(c.project(Eigen::Vector3d(0.0, 0.0, -1.0), &pixel));  // behind
   EXPECT_FALSE(c.project(Eigen::Vector3d(0.0, 0.0, 0.0), &pixel));
   EXPECT_FALSE(c.project(Eigen::Vector3d(10.0, 0.0, 1.0), &pixel));  // far outside the field
-  EXPECT_EQ(pixel.x(), -1.0);  // untouched
+  EXPECT_EQ(pixel.x(), -1.0);                                        // untouched
 }
 
 TEST(Camera, BadArgumentsThrow) {

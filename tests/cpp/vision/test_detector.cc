@@ -105,7 +105,8 @@ TEST(Detector, CornersStartAtTheGlyphsTopLeftAndRunClockwise) {
   // (-x, +y) of the face; whatever the block's yaw, corners[0] must be that corner.
   for (double yaw : {0.0, 0.7, 1.6, 2.5, -2.2}) {
     OwnedScene scene;
-    scene.add(OwnedScene::at({0.0, 0.0, -0.03}), {0.6, 0.6, 0.01}, {180, 140, 100}, BoxKind::kTable);
+    scene.add(OwnedScene::at({0.0, 0.0, -0.03}), {0.6, 0.6, 0.01}, {180, 140, 100},
+              BoxKind::kTable);
     scene.add_block('L', {0.0, 0.0, 0.0}, yaw);
     Frame frame;
     frame.render(scene);
@@ -152,10 +153,10 @@ TEST(Detector, AlphabetChecks) {
 
 TEST(BlobFinder, TracesTheSameOuterBoundaryAsOpenCV) {
   cv::Mat image(60, 80, CV_8UC1, cv::Scalar(0));
-  cv::rectangle(image, cv::Rect(10, 8, 30, 25), cv::Scalar(255), 4);  // a ring
+  cv::rectangle(image, cv::Rect(10, 8, 30, 25), cv::Scalar(255), 4);   // a ring
   cv::circle(image, cv::Point(60, 40), 9, cv::Scalar(255), -1);        // a disc
   image.at<std::uint8_t>(50, 5) = 255;                                 // a speck
-  cv::rectangle(image, cv::Rect(73, 44, 7, 12), cv::Scalar(255), -1);   // at the border
+  cv::rectangle(image, cv::Rect(73, 44, 7, 12), cv::Scalar(255), -1);  // at the border
   BlobFinder finder;
   const cv::Rect all(0, 0, 80, 60);
   finder.find(image, all);
@@ -170,14 +171,16 @@ TEST(BlobFinder, TracesTheSameOuterBoundaryAsOpenCV) {
     });
     ASSERT_NE(match, contours.end());
     std::vector<cv::Point> a = boundary, b = *match;
-    auto less = [](const cv::Point& p, const cv::Point& q) { return p.y != q.y ? p.y < q.y : p.x < q.x; };
+    auto less = [](const cv::Point& p, const cv::Point& q) {
+      return p.y != q.y ? p.y < q.y : p.x < q.x;
+    };
     std::sort(a.begin(), a.end(), less);
     std::sort(b.begin(), b.end(), less);
     a.erase(std::unique(a.begin(), a.end()), a.end());
     b.erase(std::unique(b.begin(), b.end()), b.end());
     EXPECT_EQ(a, b);
     EXPECT_EQ(blob.area, cv::countNonZero(image(cv::Rect(blob.x0, blob.y0, blob.x1 - blob.x0 + 1,
-                                                          blob.y1 - blob.y0 + 1))));
+                                                         blob.y1 - blob.y0 + 1))));
   }
 }
 

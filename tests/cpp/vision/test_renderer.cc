@@ -42,8 +42,10 @@ TEST(Renderer, FlatFaceHasItsLitColourAndTheBackgroundIsEverywhereElse) {
 TEST(Renderer, NearerBoxHidesFartherOne) {
   const CameraModel camera(320, 200, 200, 200, 159.5, 99.5);
   OwnedScene scene;
-  const int far = scene.add(OwnedScene::at({0.0, 0.0, 0.0}), {0.2, 0.2, 0.02}, {50, 50, 50}, BoxKind::kTable);
-  const int near = scene.add(OwnedScene::at({0.0, 0.0, 0.1}), {0.05, 0.05, 0.02}, {220, 220, 220}, BoxKind::kRobot);
+  const int far =
+      scene.add(OwnedScene::at({0.0, 0.0, 0.0}), {0.2, 0.2, 0.02}, {50, 50, 50}, BoxKind::kTable);
+  const int near = scene.add(OwnedScene::at({0.0, 0.0, 0.1}), {0.05, 0.05, 0.02}, {220, 220, 220},
+                             BoxKind::kRobot);
   Renderer renderer(camera);
   std::vector<std::uint8_t> image(320 * 200);
   renderer.render(kDown, scene.view(), {}, image.data());
@@ -59,7 +61,8 @@ TEST(Renderer, NeighbouringFacesTileTheImageWithoutCracks) {
   const CameraModel camera = CameraModel::baxter_hand(640, 400);
   OwnedScene scene;
   Eigen::Isometry3d X = OwnedScene::at({0.0, 0.0, 0.0});
-  X.linear() = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()) *
+  X.linear() = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()) *
                 Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()))
                    .toRotationMatrix();
   scene.add(X, {0.12, 0.09, 0.07}, {180, 180, 180}, BoxKind::kBlock, 'A');
@@ -90,7 +93,8 @@ TEST(Renderer, PixelsSeeWhatTheLensModelProjectsThere) {
   for (double x = -0.28; x <= 0.28; x += 0.07) {
     for (double y = -0.18; y <= 0.18; y += 0.06) {
       centres.emplace_back(x, y, 0.0);
-      scene.add(OwnedScene::at(centres.back()), {0.012, 0.012, 0.004}, {250, 250, 250}, BoxKind::kRobot);
+      scene.add(OwnedScene::at(centres.back()), {0.012, 0.012, 0.004}, {250, 250, 250},
+                BoxKind::kRobot);
     }
   }
   Renderer renderer(camera);
@@ -102,10 +106,12 @@ TEST(Renderer, PixelsSeeWhatTheLensModelProjectsThere) {
   const Eigen::Matrix4d X_CW = X_WC.inverse();
   int checked = 0;
   for (std::size_t i = 0; i < centres.size(); ++i) {
-    const Eigen::Vector3d top = (X_CW * Eigen::Vector4d(centres[i].x(), centres[i].y(), 0.002, 1.0)).head<3>();
+    const Eigen::Vector3d top =
+        (X_CW * Eigen::Vector4d(centres[i].x(), centres[i].y(), 0.002, 1.0)).head<3>();
     Eigen::Vector2d pixel;
     if (!camera.project(top, &pixel)) continue;
-    const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
+    const int u = static_cast<int>(std::lround(pixel.x())),
+              v = static_cast<int>(std::lround(pixel.y()));
     if (u < 0 || v < 0 || u >= 640 || v >= 400) continue;
     EXPECT_EQ(ids[v * 640 + u], static_cast<int>(i) * 6 + 4) << "marker " << i;
     ++checked;
@@ -198,9 +204,11 @@ TEST(Renderer, VectorAndPortableShadingAgree) {
   blocks.add_block('A', {0.03, 0.02, -0.025}, 0.3);
   blocks.add_block('L', {-0.05, -0.03, -0.025}, 1.1);
   blocks.add_block('O', {-0.05, -0.03, 0.025}, -0.4);
-  blocks.add(OwnedScene::at({0.08, -0.06, 0.02}), {0.03, 0.12, 0.02}, {40, 40, 45}, BoxKind::kRobot);
+  blocks.add(OwnedScene::at({0.08, -0.06, 0.02}), {0.03, 0.12, 0.02}, {40, 40, 45},
+             BoxKind::kRobot);
   OwnedScene on_table = blocks;
-  on_table.add(OwnedScene::at({0.0, 0.0, -0.07}), {0.6, 0.5, 0.04}, {180, 140, 90}, BoxKind::kTable);
+  on_table.add(OwnedScene::at({0.0, 0.0, -0.07}), {0.6, 0.5, 0.04}, {180, 140, 90},
+               BoxKind::kTable);
   for (const bool colour : {false, true}) {
     const int size = 320 * 200 * (colour ? 3 : 1);
     const ShadingDifference labels = compare_shading(blocks, colour);
@@ -224,7 +232,8 @@ TEST(Renderer, BadArgumentsThrow) {
   options.noise_sigma = -1.0;
   EXPECT_THROW(renderer.render(kDown, scene.view(), options, image.data()), std::invalid_argument);
   OwnedScene unprintable;
-  unprintable.add(OwnedScene::at({0, 0, 0}), {0.05, 0.05, 0.05}, {1, 2, 3}, BoxKind::kBlock, 0x263A);
+  unprintable.add(OwnedScene::at({0, 0, 0}), {0.05, 0.05, 0.05}, {1, 2, 3}, BoxKind::kBlock,
+                  0x263A);
   EXPECT_THROW(renderer.render(kDown, unprintable.view(), {}, image.data()), std::invalid_argument);
   OwnedScene flat;
   flat.add(OwnedScene::at({0, 0, 0}), {0.05, 0.0, 0.05}, {1, 2, 3}, BoxKind::kRobot);
@@ -232,7 +241,8 @@ TEST(Renderer, BadArgumentsThrow) {
   OwnedScene unknown_kind;
   unknown_kind.add(OwnedScene::at({0, 0, 0}), {0.05, 0.05, 0.05}, {1, 2, 3}, BoxKind::kRobot);
   unknown_kind.kind[0] = 9;
-  EXPECT_THROW(renderer.render(kDown, unknown_kind.view(), {}, image.data()), std::invalid_argument);
+  EXPECT_THROW(renderer.render(kDown, unknown_kind.view(), {}, image.data()),
+               std::invalid_argument);
 }
 
 TEST(BoxSceneCopy, DrawsAsTheOriginalAndIgnoresLaterChangesToIt) {

@@ -16,15 +16,17 @@ Eigen::Isometry3d random_face_pose(std::mt19937& rng, double max_tilt) {
   const Eigen::Vector3d axis = Eigen::Vector3d(u(rng), u(rng), 0.0).normalized();
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   // A face turned towards the camera (its z axis along -z of the camera), tilted and spun.
-  X.linear() = (Eigen::AngleAxisd(tilt(rng), axis) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) *
-                Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d::UnitZ()))
-                   .toRotationMatrix();
+  X.linear() =
+      (Eigen::AngleAxisd(tilt(rng), axis) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()) *
+       Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d::UnitZ()))
+          .toRotationMatrix();
   const double z = depth(rng);
   X.translation() = Eigen::Vector3d(0.3 * z * u(rng), 0.2 * z * u(rng), z);
   return X;
 }
 
-std::array<Eigen::Vector2d, 4> project(const Eigen::Isometry3d& X, const std::array<Eigen::Vector2d, 4>& m) {
+std::array<Eigen::Vector2d, 4> project(const Eigen::Isometry3d& X,
+                                       const std::array<Eigen::Vector2d, 4>& m) {
   std::array<Eigen::Vector2d, 4> q;
   for (int k = 0; k < 4; ++k) {
     const Eigen::Vector3d p = X * Eigen::Vector3d(m[k].x(), m[k].y(), 0.0);
