@@ -14,6 +14,7 @@ needs it); :func:`dead_reckoning_miss` measures the miss of any offsets over tho
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -22,12 +23,19 @@ from numpy.typing import NDArray
 from cogbaxter.baxter.layout import REACH_BLOCK_EDGE, ArmHome, Table
 from cogbaxter.baxter.names import ARMS, REACH
 from cogbaxter.baxter.workspace import Workspace
-from cogbaxter.kinematics import IkSolver, baxter_chain
+from cogbaxter.kinematics import IkOptions, IkSolver, baxter_chain
 from cogbaxter.world.scenario import CalibrationSettings
 
 GRASP_HEIGHTS = (REACH_BLOCK_EDGE / 2, 2.5 * REACH_BLOCK_EDGE)
 """Heights above the table top of the fingertips at which the miss is measured: a block on
 the table and the top of a three-block stack."""
+
+WORLD_IK = IkOptions(timeout=math.inf, max_attempts=50)
+"""The IK budget of every solve made while a world is built: attempts, not wall-clock time,
+so that the same scenario and seed give the same world in every process whatever the
+machine's load (a solve cut short by a timeout ends at a load-dependent iterate). Every grasp
+over the layout's tables solves within 6 attempts; 50 leaves room for moved tables.
+"""
 
 MAX_DRAWS = 200
 """Random directions tried before :func:`draw_offsets` gives up on a range."""
@@ -63,7 +71,11 @@ def _grasp_configurations(
         for x, y in table.grid(spacing, REACH_BLOCK_EDGE / 2):
             for height in GRASP_HEIGHTS:
                 result = solver.solve_top_down(
-                    [x, y, top_centre[2] + height], yaw=yaw, seed=seed, yaw_symmetry=4
+                    [x, y, top_centre[2] + height],
+                    yaw=yaw,
+                    seed=seed,
+                    yaw_symmetry=4,
+                    options=WORLD_IK,
                 )
                 if result.ok:
                     found.append(result.q)
@@ -154,6 +166,7 @@ def world_offsets(
 __all__ = [
     "GRASP_HEIGHTS",
     "MAX_DRAWS",
+    "WORLD_IK",
     "calibration_offsets",
     "dead_reckoning_miss",
     "draw_offsets",

@@ -97,7 +97,7 @@ from cogbaxter.baxter.robot import WORLD_GRIPPER
 from cogbaxter.baxter.workspace import Workspace
 from cogbaxter.errors import CogbaxterError
 from cogbaxter.kinematics import IkSolver, baxter_chain
-from cogbaxter.world.calibration import world_offsets
+from cogbaxter.world.calibration import WORLD_IK, world_offsets
 from cogbaxter.world.cameras import MODES, CameraSettings
 from cogbaxter.world.human import BlockStyle, EventKind, HumanEvent, HumanSettings
 from cogbaxter.world.scenario import (
@@ -299,7 +299,7 @@ def _homes(s: config.Section, tables: Mapping[str, Table]) -> dict[str, ArmHome]
         # The arm waits over its own table wherever that table now is.
         p = (table.top_centre[0], table.top_centre[1], table.top_centre[2] + layout.HOME_HEIGHT)
         result = IkSolver(baxter_chain(arm)).solve_top_down(
-            list(p), yaw=home.yaw, seed=np.array(home.joints)
+            list(p), yaw=home.yaw, seed=np.array(home.joints), options=WORLD_IK
         )
         if not result.ok:
             raise s.error(
