@@ -9,6 +9,7 @@ by side: success rates (the block standing within 1 cm and 5 degrees of the goal
 failures by reason, the final position and yaw errors (median, p95), and the simulated time.
 
     .venv/bin/python bench/pick_place.py [--trials 200] [--arm left|right|both] [--first 0]
+        [--servo-only]
 """
 
 from __future__ import annotations
@@ -57,25 +58,32 @@ def main() -> None:
     parser.add_argument("--first", type=int, default=0, help="the first seed (default 0)")
     parser.add_argument("--arm", choices=["left", "right", "both"], default="both")
     parser.add_argument("--quiet", action="store_true", help="no line per trial")
+    parser.add_argument(
+        "--servo-only", action="store_true", help="skip the dead-reckoning runs (half the time)"
+    )
     args = parser.parse_args()
     arms = ["left", "right"] if args.arm == "both" else [args.arm]
+    modes = (True,) if args.servo_only else (True, False)
     start = time.perf_counter()
     for arm in arms:
         runs: dict[bool, list[TrialResult]] = {True: [], False: []}
         for seed in range(args.first, args.first + args.trials):
-            for servo in (True, False):
-                r = run_trial(seed, arm, servo)
-                runs[servo].append(r)
+            for servo in modes:
+                runs[servo].append(run_trial(seed, arm, servo))
             if not args.quiet:
-                s, d = runs[True][-1], runs[False][-1]
-                print(
+                s = runs[True][-1]
+                line = (
                     f"{arm} {seed:4d}  servo {'ok  ' if s.success else 'FAIL'} "
-                    f"{s.position_error * 1000:5.1f} mm {s.reason[:60]:60s} | dead reckoning "
-                    f"{'ok  ' if d.success else 'FAIL'} {d.reason[:50]}",
-                    flush=True,
+                    f"{s.position_error * 1000:5.1f} mm {s.reason[:60]:60s}"
                 )
+                if not args.servo_only:
+                    d = runs[False][-1]
+                    line += f" | dead reckoning {'ok  ' if d.success else 'FAIL'} {d.reason[:50]}"
+                print(line, flush=True)
         print(f"== {arm} arm, seeds {args.first}..{args.first + args.trials - 1}")
         for servo, label in ((True, "visual servoing"), (False, "dead reckoning")):
+            if servo not in modes:
+                continue
             print(f"{label}:")
             for line in summary(runs[servo]):
                 print(f"  {line}")

@@ -48,18 +48,34 @@ class PhysicsSettings:
     solver_iterations: int = 10
 
 
+JOINT_ACCELERATION = (3.0, 3.0, 3.0, 3.0, 8.0, 8.0, 8.0)
+"""Default acceleration limits of Baxter's joints, s0 to w2 (rad/s²).
+
+Rethink publishes no acceleration limits for the robot's joint position controller; its
+MoveIt configuration plans with a conservative 1 rad/s² (and 1 rad/s) for every joint. These
+figures are a reasoned choice instead: each joint reaches its URDF velocity limit (1.5 rad/s
+for the shoulder and elbow, 4 rad/s for the wrist) in about half a second, as the
+series-elastic joints are seen to do when commanded across their range. What matters for the
+layers above is that a move starts and stops smoothly, as on the robot, so that a held block
+is not shaken out of the fingers by instant velocity changes.
+"""
+
+
 @dataclass(frozen=True)
 class ArmSettings:
-    """The arms' servo speed, sensor noise and start configurations.
+    """The arms' servo speed and acceleration, sensor noise and start configurations.
 
     Attributes:
         speed_ratio: fraction of the URDF's joint velocity limits, (0, 1].
+        acceleration: each joint's acceleration limit, s0 to w2 (rad/s²): the default
+            :data:`JOINT_ACCELERATION`.
         joint_noise: standard deviation of each joint reading (rad).
         effort_noise: standard deviation of each effort component (N).
         start: start joints per arm (arms not named start at home).
     """
 
     speed_ratio: float = 1.0
+    acceleration: tuple[float, ...] = JOINT_ACCELERATION
     joint_noise: float = 0.0005
     effort_noise: float = 0.2
     start: Mapping[str, tuple[float, ...]] = field(default_factory=dict)

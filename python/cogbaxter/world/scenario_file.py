@@ -30,6 +30,7 @@ key takes the default of its dataclass field in :mod:`cogbaxter.world.scenario`)
 
     [arms]
     speed_ratio = 1.0              # fraction of the URDF's joint velocity limits
+    acceleration = [3, 3, 3, 3, 8, 8, 8]  # rad/s², each joint's acceleration limit
     joint_noise = 0.0005           # rad, standard deviation of each joint reading
     effort_noise = 0.2             # N, standard deviation of each effort component
     left = [0.36, -1.23, ...]      # start joints (default: the arm's home)
@@ -323,6 +324,9 @@ def _arms(s: config.Section) -> ArmSettings:
         maximum=1.0,
         exclusive_minimum=True,
     )
+    acceleration = s.vector("acceleration", 7, _default(ArmSettings, "acceleration"))
+    if not all(0.1 <= a <= 100.0 for a in acceleration):
+        raise s.error("acceleration", f"each must be 0.1 to 100 rad/s², got {list(acceleration)}")
     joint_noise = s.number(
         "joint_noise", _default(ArmSettings, "joint_noise"), minimum=0.0, maximum=0.05
     )
@@ -344,7 +348,7 @@ def _arms(s: config.Section) -> ArmSettings:
             raise s.error(arm, f"start joints outside the limits: {'; '.join(outside)}")
         start[arm] = q
     s.finish()
-    return ArmSettings(speed, joint_noise, effort_noise, MappingProxyType(start))
+    return ArmSettings(speed, acceleration, joint_noise, effort_noise, MappingProxyType(start))
 
 
 def _calibration(s: config.Section, seed: int) -> CalibrationSettings:

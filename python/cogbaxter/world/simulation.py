@@ -119,7 +119,15 @@ class BaxterWorld:
         )
         self.scene = built.scene
         self._arms: dict[str, SimulatedArm] = {
-            arm: SimulatedArm(arm, built.arms[arm], starts[arm], offsets[arm], sc.arms.speed_ratio)
+            arm: SimulatedArm(
+                arm,
+                built.arms[arm],
+                starts[arm],
+                offsets[arm],
+                sc.arms.speed_ratio,
+                acceleration=sc.arms.acceleration,
+                step=self._substep,
+            )
             for arm in self.arms
         }
         b, edge = sc.blocks, ws.block_edge

@@ -191,10 +191,16 @@ def test_with_no_settings_the_arms_hold_where_they_are():
     )
     x = run(ActiveHierarchy.initial(h), 3)
     sent["on"] = False
+    released = world.truth.encoder_joints("left")
     x = update(x)
+    assert x.active[0].policy == APPLY(frozenset())
+    # The arm brakes at its acceleration limits, then stays where it stopped, short of far.
+    x = run(x, 10)
     stopped = world.truth.encoder_joints("left")
     assert not np.allclose(stopped, far)
-    assert x.active[0].policy == APPLY(frozenset())
+    arm = world.simulated_arm("left")
+    braking = arm.velocity**2 / (2 * 0.9 * arm.acceleration)
+    assert np.all(np.abs(stopped - released) <= braking + 1e-9)
     run(x, 10)
     np.testing.assert_array_equal(world.truth.encoder_joints("left"), stopped)
 

@@ -116,30 +116,46 @@ def test_effort_is_near_zero_in_free_air_and_rises_on_contact():
 
 
 @pytest.mark.parametrize("speed_ratio", [1.0, 0.5])
-def test_arm_motion_respects_the_velocity_limits(speed_ratio):
+def test_arm_motion_respects_the_velocity_and_acceleration_limits(speed_ratio):
     world = make_world(arms=ArmSettings(speed_ratio=speed_ratio))
     chain = baxter_chain("left")
-    limit = chain.velocity_limits * speed_ratio * world.cycle_period
+    velocity = chain.velocity_limits * speed_ratio
+    acceleration = np.array(ArmSettings().acceleration)
+    period = world.cycle_period
     start = world.truth.joints("left")
     target = np.clip(
         start + np.array([0.6, 0.4, -0.5, -0.6, 1.0, -0.5, 2.0]), chain.lower, chain.upper
     )
     steps = []
     previous = start
-    for _ in range(60):
+    for _ in range(80):
         world.step([JointTargets.of("left", target - world.truth.offsets("left"))])
         q = world.truth.joints("left")
-        steps.append(np.abs(q - previous))
+        steps.append(q - previous)
         previous = q
     steps = np.array(steps)
-    assert np.all(steps <= limit * (1 + 1e-9))
+    assert np.all(np.abs(steps) <= velocity * period * (1 + 1e-9))
+    # The mean velocities of consecutive cycles differ by at most what the acceleration
+    # limit allows in a cycle: no instant starts or stops.
+    assert np.all(np.abs(np.diff(steps, axis=0)) <= acceleration * period**2 * (1 + 1e-9))
+    assert np.all(np.abs(steps[0]) < velocity * period / 2)
     np.testing.assert_allclose(world.truth.joints("left"), target, atol=1e-12)
-    # Every joint moves at once, the slowest as fast as it may: the move takes as long as
-    # the slowest joint needs, to the cycle.
-    needed = np.max(np.abs(target - start) / (chain.velocity_limits * speed_ratio))
-    moving = int(np.sum(steps.max(axis=1) > 0))
-    assert moving == math.ceil(needed / world.cycle_period - 1e-9)
-    assert np.any(np.isclose(steps[0], limit))
+    # Every joint moves at once, in proportion along the straight line in joint space, its
+    # progress s from 0 to 1 limited by the most constraining joint's velocity and
+    # acceleration, braking at 90 % of the limit: the move takes as long as that
+    # trapezoidal profile needs, to the cycle.
+    distance = np.abs(target - start)
+    v = float(np.min(velocity / distance))
+    a = float(np.min(acceleration / distance))
+    peak = min(v, math.sqrt(1 / (1 / (2 * a) + 1 / (2 * 0.9 * a))))
+    cruise = 1 - peak**2 / (2 * a) - peak**2 / (2 * 0.9 * a)
+    needed = peak / a + peak / (0.9 * a) + cruise / v
+    moving = int(np.sum(np.abs(steps).max(axis=1) > 0))
+    assert abs(moving - math.ceil(needed / period)) <= 1
+    if cruise > 0.1:
+        # At cruise the most constraining joint moves at its velocity limit.
+        lead = int(np.argmin(velocity / distance))
+        assert np.isclose(np.abs(steps[:, lead]).max(), velocity[lead] * period)
     # The other arm, given nothing, held still.
     np.testing.assert_array_equal(
         world.truth.joints("right"),
@@ -154,11 +170,15 @@ def test_targets_outside_the_limits_are_clamped_and_an_arm_without_targets_holds
     for _ in range(3):
         world.step([JointTargets.of("right", beyond)])
     np.testing.assert_array_equal(world.truth.target("right"), chain.upper)
-    moving = world.truth.encoder_joints("right")
-    world.step()  # no targets: hold where it is
-    np.testing.assert_array_equal(world.truth.target("right"), moving)
+    released = world.truth.encoder_joints("right")
+    arm = world.simulated_arm("right")
+    braking = arm.velocity**2 / (2 * 0.9 * arm.acceleration)
+    for _ in range(20):
+        world.step()  # no targets: brake at the acceleration limits, then hold
+    stopped = world.truth.encoder_joints("right")
+    assert np.all(np.abs(stopped - released) <= braking + 1e-9)
     world.step()
-    np.testing.assert_array_equal(world.truth.encoder_joints("right"), moving)
+    np.testing.assert_array_equal(world.truth.encoder_joints("right"), stopped)
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
