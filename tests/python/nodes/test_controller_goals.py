@@ -22,7 +22,8 @@ def test_seeded_pick_and_place_trials_succeed_with_servoing_and_fail_more_withou
     """The first seeds of the campaign bench/pick_place.py runs 200 of (see docs)."""
     servo = {arm: [run_trial(seed, arm) for seed in TRIALS] for arm in ("left", "right")}
     dead = {arm: [run_trial(seed, arm, servo=False) for seed in TRIALS] for arm in ("left",)}
-    # The campaign's rate is about 85 % (docs/controller.md); these seeds, 17 of 20.
+    # The campaign's rate is about 75 % (docs/controller.md); these seeds, 17 of 20 (7 left,
+    # 10 right) in the world with acceleration limits, as before them.
     assert sum(r.success for rs in servo.values() for r in rs) >= 15
     for results in servo.values():
         assert sum(r.success for r in results) >= 7, [r.reason for r in results]
