@@ -105,5 +105,5 @@ def test_a_servoed_pick_grasps_the_block_and_holds_it_at_home():
     assert status.state is GoalState.SUCCEEDED, status
     assert run.world.truth.gripper("left").held == "A"
     tip = run.world.truth.X_BaseGripper("left")[:3, 3]
-    home = np.array(run.world.scenario.homes["left"].p_BaseGripper)
+    home = np.array(run.world.scenario.workspace.homes["left"].p_BaseGripper)
     assert np.linalg.norm(tip - home) < 0.03  # home, as the miscalibrated model puts it

@@ -59,6 +59,7 @@ centre = [0.60, 0.0]
 size = [0.30, 0.30]
 [arms]
 speed_ratio = 0.5
+acceleration = [2, 2, 2, 2, 6, 6, 6]
 joint_noise = 0.0
 [calibration]
 left = [0.01, 0, 0, 0, 0, 0, 0]
@@ -87,6 +88,7 @@ dim = 0.1
     assert s.blocks.mass == 0.2
     assert s.workspace.tables["shared_table"].top_centre[:2] == (0.60, 0.0)
     assert s.arms.speed_ratio == 0.5 and s.arms.joint_noise == 0.0
+    assert s.arms.acceleration == (2.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0)
     assert s.calibration.offsets["right"][6] == -0.01
     assert s.camera.mode == (320, 200) and s.camera.color
     (stack,) = s.stacks
@@ -326,6 +328,7 @@ NON_FINITE = [
     ("[camera]\nrate = inf\n", 2, "camera.rate"),
     ("[arms]\neffort_noise = nan\n", 2, "arms.effort_noise"),
     ("[arms]\nspeed_ratio = -nan\n", 2, "arms.speed_ratio"),
+    ("[arms]\nacceleration = [3, 3, 3, nan, 8, 8, 8]\n", 2, "arms.acceleration"),
     ("[blocks]\nedge = nan\n", 2, "blocks.edge"),
     ("[human]\nuntil = inf\n", 2, "human.until"),
     ("[human.rates]\nput = nan\n", 2, "human.rates.put"),
@@ -351,6 +354,13 @@ def test_nan_and_infinity_are_refused_at_their_key(text, line, key):
     error = raised.value
     assert str(error).startswith(f"odd.toml:{line}:1: {key}: "), str(error)
     assert "finite" in error.message, error.message
+
+
+def test_an_acceleration_out_of_range_is_refused_at_its_key():
+    with pytest.raises(SourceError) as raised:
+        parse_scenario("[arms]\nacceleration = [3, 3, 3, 0, 8, 8, 8]\n", "odd.toml")
+    assert str(raised.value).startswith("odd.toml:2:1: arms.acceleration: "), str(raised.value)
+    assert "0.1 to 100" in raised.value.message
 
 
 def test_a_long_value_is_read_and_keys_after_it_keep_their_positions():
