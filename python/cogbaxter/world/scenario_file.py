@@ -30,6 +30,7 @@ key takes the default of its dataclass field in :mod:`cogbaxter.world.scenario`)
 
     [arms]
     speed_ratio = 1.0              # fraction of the URDF's joint velocity limits
+    acceleration = [3, 3, 3, 3, 8, 8, 8]  # rad/s², each joint's acceleration limit
     joint_noise = 0.0005           # rad, standard deviation of each joint reading
     effort_noise = 0.2             # N, standard deviation of each effort component
     left = [0.36, -1.23, ...]      # start joints (default: the arm's home)
@@ -97,7 +98,7 @@ from cogbaxter.baxter.robot import WORLD_GRIPPER
 from cogbaxter.baxter.workspace import Workspace
 from cogbaxter.errors import CogbaxterError
 from cogbaxter.kinematics import IkSolver, baxter_chain
-from cogbaxter.world.calibration import world_offsets
+from cogbaxter.world.calibration import WORLD_IK, world_offsets
 from cogbaxter.world.cameras import MODES, CameraSettings
 from cogbaxter.world.human import BlockStyle, EventKind, HumanEvent, HumanSettings
 from cogbaxter.world.scenario import (
@@ -299,7 +300,7 @@ def _homes(s: config.Section, tables: Mapping[str, Table]) -> dict[str, ArmHome]
         # The arm waits over its own table wherever that table now is.
         p = (table.top_centre[0], table.top_centre[1], table.top_centre[2] + layout.HOME_HEIGHT)
         result = IkSolver(baxter_chain(arm)).solve_top_down(
-            list(p), yaw=home.yaw, seed=np.array(home.joints)
+            list(p), yaw=home.yaw, seed=np.array(home.joints), options=WORLD_IK
         )
         if not result.ok:
             raise s.error(
@@ -323,6 +324,9 @@ def _arms(s: config.Section) -> ArmSettings:
         maximum=1.0,
         exclusive_minimum=True,
     )
+    acceleration = s.vector("acceleration", 7, _default(ArmSettings, "acceleration"))
+    if not all(0.1 <= a <= 100.0 for a in acceleration):
+        raise s.error("acceleration", f"each must be 0.1 to 100 rad/s², got {list(acceleration)}")
     joint_noise = s.number(
         "joint_noise", _default(ArmSettings, "joint_noise"), minimum=0.0, maximum=0.05
     )
@@ -344,7 +348,7 @@ def _arms(s: config.Section) -> ArmSettings:
             raise s.error(arm, f"start joints outside the limits: {'; '.join(outside)}")
         start[arm] = q
     s.finish()
-    return ArmSettings(speed, joint_noise, effort_noise, MappingProxyType(start))
+    return ArmSettings(speed, acceleration, joint_noise, effort_noise, MappingProxyType(start))
 
 
 def _calibration(s: config.Section, seed: int) -> CalibrationSettings:
