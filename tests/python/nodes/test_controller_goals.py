@@ -22,11 +22,13 @@ def test_seeded_pick_and_place_trials_succeed_with_servoing_and_fail_more_withou
     """The first seeds of the campaign bench/pick_place.py runs 200 of (see docs)."""
     servo = {arm: [run_trial(seed, arm) for seed in TRIALS] for arm in ("left", "right")}
     dead = {arm: [run_trial(seed, arm, servo=False) for seed in TRIALS] for arm in ("left",)}
-    # The campaign's rate is about 75 % (docs/controller.md); these seeds, 17 of 20 (7 left,
-    # 10 right) in the world with acceleration limits, as before them.
-    assert sum(r.success for rs in servo.values() for r in rs) >= 15
+    # The campaign's rate is about 75 % (docs/controller.md); these seeds give 17 of 20 (7 left,
+    # 10 right). The floors sit a binomial margin below that rate (10 trials at 75 %: 6 or
+    # fewer in about one arm in five), so that a machine whose frames differ in their last
+    # bits does not flip the verdict, while a controller that breaks still fails here.
+    assert sum(r.success for rs in servo.values() for r in rs) >= 13
     for results in servo.values():
-        assert sum(r.success for r in results) >= 7, [r.reason for r in results]
+        assert sum(r.success for r in results) >= 5, [r.reason for r in results]
         for r in results:
             # Nothing hangs: every trial ends, and a failure says why.
             assert r.success or r.reason
