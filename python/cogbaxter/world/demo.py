@@ -162,6 +162,13 @@ class ReachNode:
         )
 
 
+def reach_node(
+    waypoints: Mapping[str, Sequence[Waypoint]], name: str = "reach"
+) -> CognitiveNode[Any, Any, Any, Any]:
+    """The node that drives each arm through its ``waypoints`` (see :class:`ReachNode`)."""
+    return ReachNode(waypoints).node(name)
+
+
 def reach_hierarchy(
     world: BaxterWorld, waypoints: Mapping[str, Sequence[Waypoint]], name: str = "reach"
 ) -> CognitiveHierarchy:
@@ -171,7 +178,7 @@ def reach_hierarchy(
     settings down.
     """
     world0 = world_node(world)
-    reach = ReachNode({arm: waypoints.get(arm, ()) for arm in world.arms}).node(name)
+    reach = reach_node({arm: waypoints.get(arm, ()) for arm in world.arms}, name)
     left, right = arm_settings("left"), arm_settings("right")
 
     def sense(w: BaxterWorld) -> frozenset[Any]:
@@ -183,4 +190,12 @@ def reach_hierarchy(
     return CognitiveHierarchy([world0, reach], WORLD, [Connection(WORLD, name, sense, settings)])
 
 
-__all__ = ["ARRIVED", "ArmProgress", "ReachBelief", "ReachNode", "Waypoint", "reach_hierarchy"]
+__all__ = [
+    "ARRIVED",
+    "ArmProgress",
+    "ReachBelief",
+    "ReachNode",
+    "Waypoint",
+    "reach_hierarchy",
+    "reach_node",
+]
