@@ -34,7 +34,8 @@ def substeps_per_period(physics_rate: float, rate: float) -> int | None:
     if not rate > 0:
         return None
     ratio = physics_rate / rate
-    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+    # A rate so small that the ratio overflows (1e-308 Hz) divides nothing.
+    if not math.isfinite(ratio) or abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
         return None
     return round(ratio)
 

@@ -225,7 +225,9 @@ class BaxterWorld:
         while self._count < end:
             t0 = _time.perf_counter()
             due = self.human.next_due(self.time)
-            human_stop = math.ceil(due * rate - 1e-6) if math.isfinite(due) else end
+            # An event far beyond this cycle (up to 1e308 s) must not overflow the ceiling.
+            due_count = due * rate
+            human_stop = math.ceil(due_count - 1e-6) if due_count < end else end
             stop = min(end, self._next_capture, max(human_stop, self._count + 1))
             n = stop - self._count
             t_stop = stop * self._substep

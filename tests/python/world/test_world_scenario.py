@@ -372,3 +372,20 @@ def test_a_long_value_is_read_and_keys_after_it_keep_their_positions():
         parse_scenario(text, "long.toml")
     assert str(raised.value).startswith("long.toml:4:1: camera.mode: expected a string")
     assert parse_scenario(f'description = "{long}"\n', "long.toml").description == long
+
+
+def test_a_camera_rate_too_small_to_divide_the_physics_rate_is_refused_at_its_key():
+    # Found by the fuzz campaign: 240 / 1e-308 overflowed and escaped as an OverflowError.
+    with pytest.raises(SourceError) as raised:
+        parse_scenario("[camera]\nrate = 1e-308\n", "odd.toml")
+    assert str(raised.value).startswith("odd.toml:2:1: camera.rate: "), str(raised.value)
+
+
+def test_a_human_event_in_the_far_future_lets_the_world_step():
+    # Found by the fuzz campaign: an event at 1e308 s overflowed the substep count it is due at.
+    text = '[[human.events]]\ntime = 1e308\nkind = "add"\nblock = "Q"\nonto = "left_table"\n'
+    world = BaxterWorld(parse_scenario(text, "far.toml"))
+    for _ in range(3):
+        world.advance()
+    assert world.time > 0.1
+    assert "Q" not in "".join("".join(p) for p in world.truth.piles().values())
