@@ -175,7 +175,8 @@ def _decode_image(data: bytes) -> tuple[object, object]:
         image = np.asfortranarray(image)
     if flags & 4:
         image.setflags(write=False)
-    if flags & 16 and image.size <= 4096:
+    # Small images only: a zero-size array of large extents is millions of empty nested lists.
+    if flags & 16 and math.prod(max(n, 1) for n in image.shape) <= 4096:
         image = image.tolist()
     return image, (up if flags & 8 else None)
 
