@@ -31,7 +31,7 @@ import numpy as np
 from cogbaxter.baxter.layout import HOMES, TABLE_TOP_Z, TABLES
 from cogbaxter.kinematics import baxter_chain
 from cogbaxter.nodes.records import CameraView, ControllerReport, GoalState, GoalStatus, SeenBlock
-from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
+from cogbaxter.nodes.spatial import MindsEye, SpatialBelief, SpatialConfig
 from cogbaxter.nodes.spatial.mind_scene import build_mind_scene
 from cogbaxter.nodes.spatial.prediction import predict_put
 from cogbaxter.nodes.spatial.sensing import sense
@@ -108,7 +108,7 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     repeats = 20 if args.quick else args.repeats
 
-    ws = Workspace(SpatialConfig())
+    ws = MindsEye(SpatialConfig())
     cameras = {
         arm: tuple(baxter_chain(arm, tip="hand_camera").fk(np.array(HOMES[arm].joints)).ravel())
         for arm in ws.arms

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from cogbaxter.baxter.layout import TABLE_TOP_Z, TABLES
-from cogbaxter.nodes.spatial import SpatialConfig, Workspace
+from cogbaxter.nodes.spatial import MindsEye, SpatialConfig
 from cogbaxter.nodes.spatial.abstraction import facts_of, supports
 from cogbaxter.nodes.spatial.belief import BlockPose
 
@@ -14,8 +14,8 @@ EDGE = 0.05
 
 
 @pytest.fixture(scope="module")
-def ws() -> Workspace:
-    return Workspace(SpatialConfig())
+def ws() -> MindsEye:
+    return MindsEye(SpatialConfig())
 
 
 def tower(dx: float, dz: float = 0.0) -> dict[str, BlockPose]:

@@ -10,7 +10,7 @@ from synthetic_reports import EDGE, holding, on_table, report, seen
 from cogbaxter.baxter.layout import HOMES, TABLES
 from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.nodes.records import GoalState, Home, Pick, Put
-from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace, percepts, spatial_node
+from cogbaxter.nodes.spatial import MindsEye, SpatialBelief, SpatialConfig, percepts, spatial_node
 from cogbaxter.nodes.spatial.goals import choose, spots
 from cogbaxter.nodes.spatial.node import GoalChoice
 from cogbaxter.nodes.spatial.prediction import predict_put
@@ -23,11 +23,11 @@ C = on_table("shared_table", dx=-0.05)
 
 
 @pytest.fixture(scope="module")
-def ws() -> Workspace:
-    return Workspace(SpatialConfig())
+def ws() -> MindsEye:
+    return MindsEye(SpatialConfig())
 
 
-def believed(ws: Workspace, held: bool = False) -> SpatialBelief:
+def believed(ws: MindsEye, held: bool = False) -> SpatialBelief:
     """A, B on the left table and C on the shared one; with ``held``, the left arm holds A."""
     b = SpatialBelief(ws.initial_state())
     for k in range(1, 7):
@@ -53,7 +53,7 @@ def believed(ws: Workspace, held: bool = False) -> SpatialBelief:
     return b
 
 
-def goal_of(ws: Workspace, b: SpatialBelief, *actions: tuple[str, ...], arm: str = "left"):
+def goal_of(ws: MindsEye, b: SpatialBelief, *actions: tuple[str, ...], arm: str = "left"):
     chosen, failures = choose(ws, b, list(actions))
     return chosen[arm].goal, failures
 

@@ -17,7 +17,7 @@ import numpy as np
 from report_maker import ReportMaker
 
 from cogbaxter.baxter.placement import yaw_pose
-from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
+from cogbaxter.nodes.spatial import MindsEye, SpatialBelief, SpatialConfig
 from cogbaxter.nodes.spatial.prediction import predict_put
 from cogbaxter.nodes.spatial.sensing import sense
 from cogbaxter.world import BaxterWorld, CalibrationSettings, Stack, WorldScenario
@@ -27,7 +27,7 @@ EDGE = 0.05
 SPOTS = ((0.32, 0.66), (0.32, 0.80), (0.36, 0.62))  # in the left camera's view from home
 
 
-def trial(ws: Workspace, seed: int) -> tuple[bool, bool]:
+def trial(ws: MindsEye, seed: int) -> tuple[bool, bool]:
     rng = np.random.default_rng(seed)
     letters = "ABC"[: 1 + seed % 3]
     x, y = SPOTS[seed % len(SPOTS)]
@@ -67,7 +67,7 @@ def trial(ws: Workspace, seed: int) -> tuple[bool, bool]:
 
 
 def test_the_prediction_agrees_with_the_world_and_prevents_misplacements() -> None:
-    ws = Workspace(SpatialConfig())
+    ws = MindsEye(SpatialConfig())
     table = {(p, w): 0 for p in (True, False) for w in (True, False)}
     for seed in range(24):
         table[trial(ws, seed)] += 1

@@ -11,7 +11,7 @@ from synthetic_reports import EDGE, HOME_CAMERA, holding, on_table, report, seen
 
 from cogbaxter.baxter.layout import TABLE_TOP_Z
 from cogbaxter.nodes.records import ControllerReport, Pick
-from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
+from cogbaxter.nodes.spatial import MindsEye, SpatialBelief, SpatialConfig
 from cogbaxter.nodes.spatial.sensing import sense
 from cogbaxter.spatial import GripperState
 
@@ -19,12 +19,12 @@ PERIOD = 0.05
 
 
 @pytest.fixture(scope="module")
-def ws() -> Workspace:
-    return Workspace(SpatialConfig())
+def ws() -> MindsEye:
+    return MindsEye(SpatialConfig())
 
 
 def run(
-    ws: Workspace,
+    ws: MindsEye,
     belief: SpatialBelief,
     reports: Callable[[float], list[ControllerReport]],
     seconds: float,
@@ -36,7 +36,7 @@ def run(
     return belief
 
 
-def fresh(ws: Workspace) -> SpatialBelief:
+def fresh(ws: MindsEye) -> SpatialBelief:
     return SpatialBelief(ws.initial_state())
 
 

@@ -15,7 +15,7 @@ from cogbaxter.baxter.layout import HOMES, TABLES
 from cogbaxter.baxter.records import GripperCommand, JointTargets
 from cogbaxter.kinematics import IkSolver, baxter_chain
 from cogbaxter.nodes.records import GoalState, GoalStatus, Pick
-from cogbaxter.nodes.spatial import SpatialBelief, SpatialConfig, Workspace
+from cogbaxter.nodes.spatial import MindsEye, SpatialBelief, SpatialConfig
 from cogbaxter.nodes.spatial.sensing import sense
 from cogbaxter.world import BaxterWorld, CalibrationSettings, Stack, WorldScenario
 from cogbaxter.world.cameras import CameraSettings
@@ -53,7 +53,7 @@ class Run:
     the arms go between home and over the shared table every ``swing`` seconds (scripted
     joint targets: the cameras sweep while blocks are seen, kept and deleted)."""
 
-    def __init__(self, world: BaxterWorld, ws: Workspace, swing: float | None = None) -> None:
+    def __init__(self, world: BaxterWorld, ws: MindsEye, swing: float | None = None) -> None:
         self.world = world
         self.ws = ws
         self.maker = ReportMaker(world, seed=world.scenario.seed)
@@ -105,8 +105,8 @@ def belief_facts(belief: SpatialBelief) -> set[tuple[str, ...]]:
 
 
 @pytest.fixture(scope="module")
-def ws() -> Workspace:
-    return Workspace(SpatialConfig())
+def ws() -> MindsEye:
+    return MindsEye(SpatialConfig())
 
 
 def test_the_initial_scene_is_believed_with_its_hidden_supports(ws) -> None:

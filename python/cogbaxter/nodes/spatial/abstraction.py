@@ -21,8 +21,8 @@ from cogbaxter.baxter.layout import FLOOR_Z, Table
 from cogbaxter.nodes.spatial.belief import BlockBelief, BlockPose, Fact, SpatialConfig
 from cogbaxter.nodes.spatial.geometry import horizontal
 from cogbaxter.nodes.spatial.mind_scene import FLOOR
+from cogbaxter.nodes.spatial.minds_eye import MindsEye
 from cogbaxter.nodes.spatial.percepts import is_letter
-from cogbaxter.nodes.spatial.workspace import Workspace
 
 _MAX_TILT = 0.35
 """Tilt (rad) beyond which a block rests on nothing (it is falling or leaning)."""
@@ -50,7 +50,7 @@ def _rests_on_floor(cfg: SpatialConfig, upper: BlockPose, loose: bool) -> bool:
 
 
 def supports(
-    workspace: Workspace,
+    workspace: MindsEye,
     poses: Mapping[str, BlockPose],
     held: set[str],
     previous: Mapping[str, str],
@@ -129,7 +129,7 @@ def _table_under(block: str, support: Mapping[str, str], tables: set[str]) -> st
 
 
 def abstract(
-    workspace: Workspace,
+    workspace: MindsEye,
     blocks: Mapping[str, BlockBelief],
     poses: Mapping[str, BlockPose],
     held: Mapping[str, str],

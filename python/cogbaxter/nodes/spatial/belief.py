@@ -2,7 +2,7 @@
 
 A :class:`SpatialBelief` is immutable. The Bullet scene behind it is kept as a
 :class:`cogbaxter.spatial.SceneState` (a value); the node restores it into its working scene
-when it needs the physics (see :mod:`cogbaxter.nodes.spatial.workspace`), so a belief kept from
+when it needs the physics (see :mod:`cogbaxter.nodes.spatial.minds_eye`), so a belief kept from
 an earlier cycle still describes the scene as it was then.
 """
 

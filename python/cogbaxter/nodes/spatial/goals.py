@@ -46,8 +46,8 @@ from cogbaxter.nodes.spatial.belief import (
     SpatialBelief,
 )
 from cogbaxter.nodes.spatial.geometry import distance, horizontal
+from cogbaxter.nodes.spatial.minds_eye import MindsEye
 from cogbaxter.nodes.spatial.prediction import predict_put
-from cogbaxter.nodes.spatial.workspace import Workspace
 from cogbaxter.spatial import GripperState, ViewStatus
 
 PICK_ACTIONS = ("pickup",)
@@ -65,7 +65,7 @@ class _RefusedError(Exception):
         self.reason = reason
 
 
-def _reachable(workspace: Workspace, arm: str, p: Position, yaw: float) -> bool:
+def _reachable(workspace: MindsEye, arm: str, p: Position, yaw: float) -> bool:
     tip = (p[0], p[1], p[2] - 0.01)
     result = workspace.solvers[arm].solve_top_down(
         tip, yaw, seed=workspace.home_joints[arm], yaw_symmetry=4
@@ -84,7 +84,7 @@ def _block(belief: SpatialBelief, name: str) -> str:
     return name
 
 
-def _table(workspace: Workspace, arm: str, name: str) -> str:
+def _table(workspace: MindsEye, arm: str, name: str) -> str:
     if name not in workspace.tables:
         raise _RefusedError(
             "unknown_table", f"unknown table {name!r} (tables: {', '.join(workspace.tables)})"
@@ -94,7 +94,7 @@ def _table(workspace: Workspace, arm: str, name: str) -> str:
     return name
 
 
-def _pick(workspace: Workspace, belief: SpatialBelief, arm: str, args: tuple[str, ...]) -> Pick:
+def _pick(workspace: MindsEye, belief: SpatialBelief, arm: str, args: tuple[str, ...]) -> Pick:
     if len(args) not in (1, 2):
         raise _RefusedError("bad_action", "pickup takes (arm, block) or (arm, block, table)")
     block = _block(belief, args[0])
@@ -113,7 +113,7 @@ def _pick(workspace: Workspace, belief: SpatialBelief, arm: str, args: tuple[str
 
 
 def _put_on_block(
-    workspace: Workspace, belief: SpatialBelief, arm: str, args: tuple[str, ...]
+    workspace: MindsEye, belief: SpatialBelief, arm: str, args: tuple[str, ...]
 ) -> Put:
     if len(args) not in (1, 2):
         raise _RefusedError("bad_action", "put_on_block takes (arm, block) or (arm, block, table)")
@@ -142,7 +142,7 @@ def _put_on_block(
 
 
 def _spot_is_clear(
-    workspace: Workspace, belief: SpatialBelief, p: Position, carried: str | None
+    workspace: MindsEye, belief: SpatialBelief, p: Position, carried: str | None
 ) -> bool:
     room = workspace.config.block_edge + workspace.config.finger_room
     return all(
@@ -152,7 +152,7 @@ def _spot_is_clear(
     )
 
 
-def spots(workspace: Workspace, belief: SpatialBelief, arm: str, table: str) -> list[Position]:
+def spots(workspace: MindsEye, belief: SpatialBelief, arm: str, table: str) -> list[Position]:
     """The clear, reachable spots on ``table`` for ``arm``, best first."""
     cfg = workspace.config
     t = workspace.tables[table]
@@ -179,7 +179,7 @@ def spots(workspace: Workspace, belief: SpatialBelief, arm: str, table: str) -> 
 
 
 def _put_on_table(
-    workspace: Workspace, belief: SpatialBelief, arm: str, args: tuple[str, ...]
+    workspace: MindsEye, belief: SpatialBelief, arm: str, args: tuple[str, ...]
 ) -> Put:
     if len(args) != 1:
         raise _RefusedError("bad_action", "put_on_table takes (arm, table)")
@@ -195,7 +195,7 @@ def _put_on_table(
     raise _RefusedError("would_fall", f"no spot on {table} where a put block would stand")
 
 
-def goal_for(workspace: Workspace, belief: SpatialBelief, action: Action) -> Goal:
+def goal_for(workspace: MindsEye, belief: SpatialBelief, action: Action) -> Goal:
     """The goal for one TR action of one arm.
 
     Raises:
@@ -212,7 +212,7 @@ def goal_for(workspace: Workspace, belief: SpatialBelief, action: Action) -> Goa
     raise _RefusedError("unknown_action", f"unknown action {name!r}")
 
 
-def still_valid(workspace: Workspace, belief: SpatialBelief, chosen: ChosenGoal) -> bool:
+def still_valid(workspace: MindsEye, belief: SpatialBelief, chosen: ChosenGoal) -> bool:
     """Whether a goal chosen earlier still fits the belief."""
     goal = chosen.goal
     limit = workspace.config.move_threshold
@@ -243,7 +243,7 @@ def _controller_failed(belief: SpatialBelief, arm: str, goal: Goal) -> str | Non
 
 
 def choose(
-    workspace: Workspace, belief: SpatialBelief, actions: Iterable[Action]
+    workspace: MindsEye, belief: SpatialBelief, actions: Iterable[Action]
 ) -> tuple[dict[str, ChosenGoal], dict[str, Failure]]:
     """Every arm's goal for the TR actions, and the failures.
 

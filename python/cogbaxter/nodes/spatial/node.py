@@ -50,8 +50,8 @@ from cogbaxter.nodes.spatial.belief import (
     SpatialConfig,
 )
 from cogbaxter.nodes.spatial.goals import choose
+from cogbaxter.nodes.spatial.minds_eye import MindsEye
 from cogbaxter.nodes.spatial.sensing import reports_of, sense
-from cogbaxter.nodes.spatial.workspace import Workspace
 
 SPATIAL = "spatial"
 """The Spatial node's name in the Baxter hierarchy."""
@@ -87,7 +87,7 @@ def _action(value: object) -> bool:
 
 
 def spatial_node(
-    workspace: Workspace | None = None, name: str = SPATIAL
+    workspace: MindsEye | None = None, name: str = SPATIAL
 ) -> CognitiveNode[Any, Any, Any, Any]:
     """A new Spatial node with its own workspace (mind's-eye and imagination scenes).
 
@@ -95,7 +95,7 @@ def spatial_node(
         workspace: the node's fixed machinery (default: a new one with default settings).
         name: its name in the hierarchy.
     """
-    ws = workspace if workspace is not None else Workspace(SpatialConfig())
+    ws = workspace if workspace is not None else MindsEye(SpatialConfig())
     initial = SpatialBelief(ws.initial_state())
 
     @functools.lru_cache(maxsize=4)

@@ -19,7 +19,7 @@ from cogbaxter.baxter.placement import yaw_pose
 from cogbaxter.nodes.records import Position
 from cogbaxter.nodes.spatial.belief import SpatialBelief
 from cogbaxter.nodes.spatial.geometry import block_pose_of, distance
-from cogbaxter.nodes.spatial.workspace import Workspace
+from cogbaxter.nodes.spatial.minds_eye import MindsEye
 from cogbaxter.spatial import BodyKind, Scene
 
 _STILL = 5e-4
@@ -54,7 +54,7 @@ def _block_positions(scene: Scene) -> tuple[list[str], NDArray[np.float64]]:
 
 
 def predict_put(
-    workspace: Workspace, belief: SpatialBelief, position: Position, yaw: float
+    workspace: MindsEye, belief: SpatialBelief, position: Position, yaw: float
 ) -> Prediction:
     """Simulates letting a block go at ``position`` (its centre) with ``yaw`` in ``belief``'s
     scene."""

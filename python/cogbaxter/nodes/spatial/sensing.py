@@ -51,7 +51,7 @@ from cogbaxter.nodes.spatial.belief import (
 )
 from cogbaxter.nodes.spatial.geometry import block_poses, distance, horizontal
 from cogbaxter.nodes.spatial.mind_scene import FLOOR, finger_gap, hand_parts, hand_poses
-from cogbaxter.nodes.spatial.workspace import Workspace
+from cogbaxter.nodes.spatial.minds_eye import MindsEye
 from cogbaxter.spatial import BodyKind, CameraIntrinsics, GripperState, Scene, ViewStatus
 
 _TOP_POINTS = np.array(
@@ -66,7 +66,7 @@ _GRASP_REACH = 0.06
 class _Update:
     """One sensing update in progress: mutable copies of the belief's parts and the scene."""
 
-    def __init__(self, workspace: Workspace, belief: SpatialBelief, now: float) -> None:
+    def __init__(self, workspace: MindsEye, belief: SpatialBelief, now: float) -> None:
         self.ws = workspace
         self.cfg = workspace.config
         self.scene: Scene = workspace.load(belief)
@@ -445,7 +445,7 @@ _LONGEST_STEP = 1.0
 """Most simulated time (s) one update runs physics for, after a gap in the reports."""
 
 
-def _substeps(workspace: Workspace, elapsed: float) -> int:
+def _substeps(workspace: MindsEye, elapsed: float) -> int:
     """Substeps for the time since the last update: the cycle's duration, or one cycle when
     no time is known to have passed."""
     if elapsed <= 0:
@@ -455,7 +455,7 @@ def _substeps(workspace: Workspace, elapsed: float) -> int:
 
 
 def sense(
-    workspace: Workspace, reports: list[ControllerReport], belief: SpatialBelief
+    workspace: MindsEye, reports: list[ControllerReport], belief: SpatialBelief
 ) -> SpatialBelief:
     """τ: the belief after the controllers' ``reports`` and one cycle of physics.
 

@@ -1,6 +1,6 @@
 """The Spatial node's working scenes: where beliefs (values) meet Bullet (mutable).
 
-Specification apart from state: a :class:`Workspace` is the node's fixed part (its config, its
+Specification apart from state: a :class:`MindsEye` is the node's fixed part (its config, its
 IK solvers and two Bullet scenes used as scratch space), a :class:`SpatialBelief` the state.
 The *main* scene advances the belief from cycle to cycle; it remembers which
 :class:`~cogbaxter.spatial.SceneState` it holds, so the usual case (the belief it produced last
@@ -21,7 +21,7 @@ from cogbaxter.spatial import CameraIntrinsics, Scene, SceneConfig, SceneState
 from cogbaxter.vision import CameraModel
 
 
-class Workspace:
+class MindsEye:
     """The mutable machinery behind the Spatial node's pure functions.
 
     Args:
@@ -85,4 +85,4 @@ class Workspace:
         return self.imagination
 
 
-__all__ = ["Workspace"]
+__all__ = ["MindsEye"]
